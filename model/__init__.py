@@ -1,0 +1,42 @@
+"""Half-truck ride models of the Tatra T810: independent axles vs walking beam.
+
+Public API (see README and shared/design/MODEL.md)::
+
+    from model import TruckParameters, build_model, simulate
+    p = TruckParameters(k_Ls=5e5)
+    m = build_model(p, "9dof")        # "8dof", "9dof-paper", "9dof", "10dof"
+    r = simulate(m, t, u)             # r["z_ch"], r["a_z_s"], r["F_t2"], ...
+"""
+
+from .frequency import FrequencyResponse, axle_delays, frequency_response
+from .modal import ModalAnalysis, modes
+from .parameters import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
+from .road import Bump, RoadCSV, bump_inputs, load_road_csv, profile_inputs, time_grid, axle_positions
+from .solver import SimulationResult, simulate
+from .system import TruckModel, build_model
+from .variants import VARIANT_NAMES, VARIANTS
+
+__all__ = [
+    "TruckParameters",
+    "PARAMETER_SPECS",
+    "GROUPS",
+    "PRESETS",
+    "build_model",
+    "TruckModel",
+    "VARIANTS",
+    "VARIANT_NAMES",
+    "simulate",
+    "SimulationResult",
+    "modes",
+    "ModalAnalysis",
+    "frequency_response",
+    "FrequencyResponse",
+    "axle_delays",
+    "Bump",
+    "bump_inputs",
+    "profile_inputs",
+    "axle_positions",
+    "time_grid",
+    "load_road_csv",
+    "RoadCSV",
+]

@@ -1,0 +1,63 @@
+"""Compiled inner loops of the solver (numba).
+
+Kept tiny on purpose: everything else is numpy/scipy.  Chosen over a Python
+loop (lsim's approach) because the recurrence is sequential: ~1 ms instead
+of ~90 ms for 25,001 steps of the 9-DOF model.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, nogil=True)
+def modal_recursion(a, b, u, F, p0, q0):  # pragma: no cover - compiled
+    """Run decoupled 2x2 real modal recursions driven by first-order-hold input.
+
+    For each mode j, with ξ = p + i·q and λ = a + i·b::
+
+        ξ[k+1] = λ·ξ[k] + g[k],
+        [Re g; Im g] = F[:2m] @ u[k] + F[2m:] @ u[k+1]
+
+    u is (N, 3) and F (4m, 3).  The forcing is formed inside the loop so no
+    (N, 4m) temporary is allocated.  Returns (N, 2m): [p_0..p_{m-1}, q_0..q_{m-1}].
+    """
+    n_samples = u.shape[0]
+    m = a.size
+    out = np.empty((n_samples, 2 * m))
+    p = p0.copy()
+    q = q0.copy()
+    for j in range(m):
+        out[0, j] = p[j]
+        out[0, m + j] = q[j]
+    for k in range(n_samples - 1):
+        u0, u1, u2 = u[k, 0], u[k, 1], u[k, 2]
+        v0, v1, v2 = u[k + 1, 0], u[k + 1, 1], u[k + 1, 2]
+        for j in range(m):
+            jq, jp1, jq1 = m + j, 2 * m + j, 3 * m + j
+            gp = F[j, 0] * u0 + F[j, 1] * u1 + F[j, 2] * u2 + F[jp1, 0] * v0 + F[jp1, 1] * v1 + F[jp1, 2] * v2
+            gq = F[jq, 0] * u0 + F[jq, 1] * u1 + F[jq, 2] * u2 + F[jq1, 0] * v0 + F[jq1, 1] * v1 + F[jq1, 2] * v2
+            pj = a[j] * p[j] - b[j] * q[j] + gp
+            qj = b[j] * p[j] + a[j] * q[j] + gq
+            p[j] = pj
+            q[j] = qj
+            out[k + 1, j] = pj
+            out[k + 1, jq] = qj
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def matrix_recursion(Phi, forcing, x0):  # pragma: no cover - compiled
+    """x[k+1] = Φ x[k] + forcing[k]; returns (N+1, n)."""
+    n_steps, n = forcing.shape
+    out = np.empty((n_steps + 1, n))
+    for i in range(n):
+        out[0, i] = x0[i]
+    for k in range(n_steps):
+        for i in range(n):
+            acc = forcing[k, i]
+            for j in range(n):
+                acc += Phi[i, j] * out[k, j]
+            out[k + 1, i] = acc
+    return out

@@ -1,0 +1,102 @@
+"""One assembler: element list → M, C, K and the road-input matrices.
+
+    M q̈ + C q̇ + K q = K_u u + C_u u̇,
+
+with u the road heights under axles 1..3.  Each element adds
+value·JᵀJ (or the input coupling) to the matrices it feeds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from .elements import Element, Mass, SpringDamper, Tire
+
+__all__ = ["Matrices", "assemble", "GRAVITY"]
+
+GRAVITY = 9.81  # m/s²
+N_ROAD = 3
+
+
+@dataclass(frozen=True)
+class Matrices:
+    """Assembled second-order system (rows/cols in ``dofs`` order).
+
+    ``deflections`` maps each spring-damper label to the row J_a − J_b whose
+    product with q is its elongation; ``tires`` holds, per axle, the wheel row
+    and the tire's (k, c).
+    """
+
+    dofs: tuple[str, ...]
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    K_u: np.ndarray
+    C_u: np.ndarray
+    gravity_force: np.ndarray  # generalized force of the weights, up positive
+    total_weight: float  # N, all translational masses
+    deflections: dict[str, np.ndarray] = field(default_factory=dict)
+    tires: tuple[tuple[np.ndarray, float, float], ...] = ()
+
+
+def _value(values: Mapping[str, float], name: str | None) -> float:
+    return 0.0 if name is None else float(values[name])
+
+
+def assemble(elements: Sequence[Element], dofs: Sequence[str], values: Mapping[str, float]) -> Matrices:
+    """Assemble M, C, K, K_u, C_u from an element list.
+
+    Parameters
+    ----------
+    elements : sequence of Mass, SpringDamper, Tire
+        The model, as data (see variants.py).
+    dofs : sequence of str
+        Generalized coordinates, in matrix order.
+    values : mapping
+        Parameter values by name (SI units).
+
+    Returns
+    -------
+    Matrices
+    """
+    index = {name: i for i, name in enumerate(dofs)}
+    n = len(dofs)
+    M, C, K = (np.zeros((n, n)) for _ in range(3))
+    K_u, C_u = np.zeros((n, N_ROAD)), np.zeros((n, N_ROAD))
+    gravity = np.zeros(n)
+    weight = 0.0
+    deflections: dict[str, np.ndarray] = {}
+    tires: list[tuple[np.ndarray, float, float] | None] = [None] * N_ROAD
+
+    for element in elements:
+        if isinstance(element, Mass):
+            J = element.at.row(values, index)
+            m = _value(values, element.value)
+            M += m * np.outer(J, J)
+            if element.translational:
+                gravity -= m * GRAVITY * J
+                weight += m * GRAVITY
+        elif isinstance(element, SpringDamper):
+            J = element.a.row(values, index) - element.b.row(values, index)
+            K += _value(values, element.k) * np.outer(J, J)
+            C += _value(values, element.c) * np.outer(J, J)
+            if element.label:
+                deflections[element.label] = J
+        elif isinstance(element, Tire):
+            J = element.wheel.row(values, index)
+            k, c = _value(values, element.k), _value(values, element.c)
+            K += k * np.outer(J, J)
+            C += c * np.outer(J, J)
+            # V = ½k(Jq − u)²: the cross term −k·Jq·u gives the input force +k·Jᵀ·u
+            K_u[:, element.road] += k * J
+            C_u[:, element.road] += c * J
+            tires[element.road] = (J, k, c)
+        else:  # pragma: no cover - a new element type must be taught here
+            raise TypeError(f"unknown element {element!r}")
+
+    if any(t is None for t in tires):
+        raise ValueError("every variant needs a tire on each of the three road inputs")
+    return Matrices(tuple(dofs), M, C, K, K_u, C_u, gravity, weight, deflections, tuple(tires))  # type: ignore[arg-type]

@@ -1,0 +1,119 @@
+"""Command line: ``python -m model simulate ...`` and ``python -m model modes ...``."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from typing import Sequence
+
+import numpy as np
+
+from .parameters import TruckParameters
+from .road import Bump, axle_positions, bump_inputs, load_road_csv, time_grid
+from .solver import simulate
+from .system import build_model
+from .variants import VARIANT_NAMES
+
+
+def _parse_sets(items: Sequence[str]) -> dict[str, float]:
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--set {name}: {value!r} is not a number") from None
+    return out
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m model", description="Half-truck ride models (Tatra T810).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--variant", choices=VARIANT_NAMES, default="9dof")
+    common.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="override a parameter (SI units)")
+
+    sim = sub.add_parser("simulate", parents=[common], help="time response to a bump or a road CSV, written as CSV")
+    sim.add_argument("--speed", type=float, default=5.0, help="m/s")
+    sim.add_argument("--bump-height", type=float, default=0.1, help="m")
+    sim.add_argument("--ramp-length", type=float, default=1.0, help="m")
+    sim.add_argument("--plateau-length", type=float, default=1.0, help="m")
+    sim.add_argument("--start-time", type=float, default=1.0, help="s, when axle 1 meets the bump")
+    sim.add_argument("--road-csv", help="road file instead of the bump (time,u1,u2,u3 or distance,height)")
+    sim.add_argument("--duration", type=float, default=25.0, help="s")
+    sim.add_argument("--dt", type=float, default=0.001, help="s")
+    sim.add_argument("--outputs", help="comma-separated output names (default: all)")
+    sim.add_argument("--out", default="-", help="CSV file (default stdout)")
+    sim.add_argument("--json", metavar="FILE", help="write metadata (parameters, variant, units) as JSON")
+
+    modes = sub.add_parser("modes", parents=[common], help="print the mode table")
+    modes.add_argument("--undamped", action="store_true", help="also list undamped natural frequencies")
+    return parser
+
+
+def _simulate(args) -> int:
+    p = TruckParameters(**_parse_sets(args.set))
+    m = build_model(p, args.variant)
+    t = time_grid(args.duration, args.dt)
+    if args.road_csv:
+        road = load_road_csv(args.road_csv)
+        u = road.inputs(t, args.speed, axle_positions(p))
+    else:
+        bump = Bump(args.bump_height, args.ramp_length, args.plateau_length)
+        u = bump_inputs(t, bump, args.speed, axle_positions(p), args.start_time)
+    r = simulate(m, t, u)
+    names = list(r) if not args.outputs else [n.strip() for n in args.outputs.split(",")]
+    data = np.column_stack([t, r.outputs(names)])
+    fh = sys.stdout if args.out == "-" else open(args.out, "w", newline="")
+    try:
+        writer = csv.writer(fh)
+        writer.writerow(["t"] + names)
+        writer.writerows(np.char.mod("%.9g", data).tolist())
+    finally:
+        if fh is not sys.stdout:
+            fh.close()
+    if args.json:
+        meta = {
+            "variant": args.variant,
+            "parameters": p.values(),
+            "units": {"t": "s", **{n: r.units[n] for n in names}},
+            "road": {"csv": args.road_csv} if args.road_csv else {
+                "bump_height_m": args.bump_height, "ramp_length_m": args.ramp_length,
+                "plateau_length_m": args.plateau_length, "start_time_s": args.start_time,
+            },
+            "speed_mps": args.speed,
+            "dt_s": args.dt,
+            "duration_s": args.duration,
+        }
+        with open(args.json, "w") as fh:
+            json.dump(meta, fh, indent=2)
+    return 0
+
+
+def _modes(args) -> int:
+    p = TruckParameters(**_parse_sets(args.set))
+    md = build_model(p, args.variant).modes()
+    print(f"{args.variant}: modes")
+    print(f"{'#':>3}  {'kind':<12}{'f [Hz]':>9}{'zeta':>8}  label")
+    for i, row in enumerate(md.table(), start=1):
+        print(f"{i:>3}  {row['kind']:<12}{row['frequency_hz']:>9.3f}{row['damping_ratio']:>8.3f}  {row['label']}")
+    if args.undamped:
+        print("\nundamped natural frequencies")
+        for f, lab in zip(md.undamped_frequency_hz, md.undamped_labels):
+            print(f"     {f:>9.3f} Hz  {lab}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 and a message for bad input)."""
+    args = _parser().parse_args(argv)
+    try:
+        return _simulate(args) if args.command == "simulate" else _modes(args)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2

@@ -1,0 +1,149 @@
+"""Element types of the half-truck models.
+
+Every element is data: it names parameters and describes how its end points
+move with the generalized coordinates q.  The assembler (assembly.py) turns a
+list of them into M, C, K and the road-input matrices from the energies
+
+    T = ½·m·(J q̇)²,   V = ½·k·((J_a − J_b) q)²,   D = ½·c·((J_a − J_b) q̇)²,
+
+so every matrix is symmetric by construction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Union
+
+import numpy as np
+
+__all__ = [
+    "Dof",
+    "BodyPoint",
+    "BeamEnd",
+    "Ground",
+    "Kinematic",
+    "Mass",
+    "SpringDamper",
+    "RotationalDamper",
+    "Tire",
+    "Element",
+    "BODIES",
+]
+
+#: Rigid bodies that carry points: (vertical DOF, pitch DOF, CG parameter).
+BODIES: dict[str, tuple[str, str, str]] = {
+    "ch": ("z_ch", "th_ch", "s_ch"),
+    "c": ("z_c", "th_c", "s_c"),
+}
+
+
+def _position(at: str, values: Mapping[str, float]) -> float:
+    """A longitudinal position: a parameter name, 's_1' (the front axle) or 's_p' (the bogie pivot)."""
+    if at == "s_1":
+        return 0.0
+    if at == "s_p":
+        return 0.5 * (values["s_2"] + values["s_3"])
+    return values[at]
+
+
+@dataclass(frozen=True)
+class Ground:
+    """A point that never moves (the paper's fixed beam pivot)."""
+
+    def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
+        return np.zeros(len(index))
+
+
+@dataclass(frozen=True)
+class Dof:
+    """One generalized coordinate itself (a wheel height, a beam angle...)."""
+
+    name: str
+
+    def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
+        out = np.zeros(len(index))
+        out[index[self.name]] = 1.0
+        return out
+
+
+@dataclass(frozen=True)
+class BodyPoint:
+    """Vertical motion z + (s_g − s)·th of the point at ``at`` on a rigid body."""
+
+    body: str  # key of BODIES
+    at: str  # position parameter, or 's_1' / 's_p'
+
+    def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
+        z, th, cg = BODIES[self.body]
+        out = np.zeros(len(index))
+        out[index[z]] = 1.0
+        out[index[th]] = values[cg] - _position(self.at, values)
+        return out
+
+
+@dataclass(frozen=True)
+class BeamEnd:
+    """End of the walking beam: pivot motion ± l_Ls·th_b.
+
+    ``sign=+1`` is the front end (wheel 2): it lies l_Ls ahead of the pivot,
+    so a nose-up th_b lifts it.
+    """
+
+    sign: int
+    pivot: "Kinematic"
+
+    def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
+        l_Ls = 0.5 * (values["s_3"] - values["s_2"])
+        out = self.pivot.row(values, index).copy()
+        out[index["th_b"]] += self.sign * l_Ls
+        return out
+
+
+Kinematic = Union[Ground, Dof, BodyPoint, BeamEnd]
+
+
+@dataclass(frozen=True)
+class Mass:
+    """Kinetic energy ½·value·(J q̇)²: a mass on a point or an inertia on an angle.
+
+    ``translational`` masses feel gravity; inertias do not.
+    """
+
+    value: str  # parameter name
+    at: Kinematic
+    translational: bool = True
+
+
+@dataclass(frozen=True)
+class SpringDamper:
+    """Linear spring ``k`` and damper ``c`` acting on the elongation J_a q − J_b q.
+
+    ``label`` names the deflection output (e.g. 'suspension 2').
+    """
+
+    k: str | None
+    c: str | None
+    a: Kinematic
+    b: Kinematic
+    label: str = ""
+
+
+def RotationalDamper(c: str, a: Kinematic, b: Kinematic, label: str = "") -> SpringDamper:
+    """A pure rotational damper between two angles (a spring-damper with no spring)."""
+    return SpringDamper(k=None, c=c, a=a, b=b, label=label)
+
+
+@dataclass(frozen=True)
+class Tire:
+    """Tire between a wheel and road input ``road`` (0, 1, 2 for axles 1..3).
+
+    V = ½·k·(z_w − u)², D = ½·c·(ż_w − u̇)².
+    """
+
+    k: str
+    c: str
+    wheel: Kinematic
+    road: int
+
+
+Element = Union[Mass, SpringDamper, Tire]

@@ -1,0 +1,289 @@
+"""Truck parameters: one table of names, units, bounds, paper symbols and the
+Tatra T810 defaults, turned into a ``param.Parameterized`` class.
+
+The table is the single source of truth: the model validates against it, the
+dashboard generates its sliders and tooltips from it, and the README's
+parameter table is printed from it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import param
+
+__all__ = [
+    "ParameterSpec",
+    "PARAMETER_SPECS",
+    "GROUPS",
+    "PRESETS",
+    "TruckParameters",
+]
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """Metadata of one truck parameter.
+
+    ``lower_open`` marks a strictly positive quantity (a mass, an inertia or a
+    stiffness), whose lower bound itself is not allowed.
+    """
+
+    name: str
+    default: float
+    unit: str
+    symbol: str  # the paper's symbol, LaTeX-free
+    doc: str
+    group: str
+    bounds: tuple[float, float]
+    lower_open: bool = False
+    softbounds: tuple[float, float] | None = None
+
+    def range_text(self) -> str:
+        lo, hi = self.bounds
+        left = "(" if self.lower_open else "["
+        return f"{left}{lo:g}, {hi:g}] {self.unit}".rstrip()
+
+
+_P = ParameterSpec
+_POS = dict(lower_open=True)
+
+#: Every parameter of MODEL.md, in the groups an engineer thinks in.
+PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
+    # masses and inertias
+    _P("m_ch", 5550.0, "kg", "m_ch", "chassis (sprung) mass, one side", "Masses and inertias", (0, 1e5), **_POS, softbounds=(500, 15000)),
+    _P("I_ch", 19000.0, "kg·m²", "I_ch", "chassis pitch moment of inertia, one side", "Masses and inertias", (0, 1e6), **_POS, softbounds=(1000, 60000)),
+    _P("m_c", 500.0, "kg", "m_c", "cabin mass", "Cabin and seat", (0, 1e4), **_POS, softbounds=(100, 1500)),
+    _P("I_c", 320.0, "kg·m²", "I_c", "cabin pitch moment of inertia", "Cabin and seat", (0, 1e5), **_POS, softbounds=(50, 1500)),
+    _P("m_s", 100.0, "kg", "m_s", "driver and seat mass", "Cabin and seat", (0, 1e3), **_POS, softbounds=(40, 200)),
+    _P("m_w1", 550.0, "kg", "m_w1", "unsprung mass of axle 1 (front), one side", "Masses and inertias", (0, 1e4), **_POS, softbounds=(100, 1500)),
+    _P("m_w2", 550.0, "kg", "m_w2", "unsprung mass of axle 2, one side", "Masses and inertias", (0, 1e4), **_POS, softbounds=(100, 1500)),
+    _P("m_w3", 550.0, "kg", "m_w3", "unsprung mass of axle 3, one side", "Masses and inertias", (0, 1e4), **_POS, softbounds=(100, 1500)),
+    _P("m_Ls", 0.0, "kg", "m_Ls", "walking-beam (leaf spring) mass; moves with the pivot (must be > 0 for 10dof)", "Tandem / walking beam", (0, 1e4), softbounds=(0, 400)),
+    _P("I_Ls", 15.0, "kg·m²", "I_Ls", "walking-beam pitch moment of inertia about the pivot", "Tandem / walking beam", (0, 1e4), **_POS, softbounds=(1, 200)),
+    # front suspension
+    _P("k_s1", 200e3, "N/m", "k_s1", "front (axle 1) suspension stiffness", "Front suspension", (0, 1e8), **_POS, softbounds=(5e4, 1e6)),
+    _P("c_s1", 10e3, "N·s/m", "c_s1", "front (axle 1) suspension damping", "Front suspension", (0, 1e6), softbounds=(0, 5e4)),
+    # rear independent suspension
+    _P("k_s2", 400e3, "N/m", "k_s2", "axle 2 suspension stiffness (8dof only)", "Rear suspension (independent)", (0, 1e8), **_POS, softbounds=(5e4, 2e6)),
+    _P("k_s3", 400e3, "N/m", "k_s3", "axle 3 suspension stiffness (8dof only)", "Rear suspension (independent)", (0, 1e8), **_POS, softbounds=(5e4, 2e6)),
+    _P("c_s2", 8e3, "N·s/m", "c_s2", "axle 2 suspension damping (8dof only)", "Rear suspension (independent)", (0, 1e6), softbounds=(0, 5e4)),
+    _P("c_s3", 8e3, "N·s/m", "c_s3", "axle 3 suspension damping (8dof only)", "Rear suspension (independent)", (0, 1e6), softbounds=(0, 5e4)),
+    # tandem
+    _P("k_Ls", 400e3, "N/m", "k_Ls", "leaf-spring stiffness at each beam end", "Tandem / walking beam", (0, 1e8), **_POS, softbounds=(5e4, 2e6)),
+    _P("c_Ls", 3e3, "N·s/m", "c_Ls", "linearized leaf-spring damping at each beam end", "Tandem / walking beam", (0, 1e6), softbounds=(0, 5e4)),
+    _P("c_piv", 0.0, "N·m·s/rad", "c_piv", "rotational damping (friction) of the beam pivot", "Tandem / walking beam", (0, 1e7), softbounds=(0, 1e5)),
+    _P("k_p", 5e7, "N/m", "k_p", "pivot link stiffness, chassis to pivot body (10dof)", "Tandem / walking beam", (0, 1e12), **_POS, softbounds=(1e6, 1e9)),
+    _P("c_p", 1e4, "N·s/m", "c_p", "pivot link damping (10dof)", "Tandem / walking beam", (0, 1e8), softbounds=(0, 1e5)),
+    # tires
+    _P("k_t1", 1.1e6, "N/m", "k_t1", "tire radial stiffness, axle 1", "Tires", (0, 1e9), **_POS, softbounds=(2e5, 4e6)),
+    _P("k_t2", 1.1e6, "N/m", "k_t2", "tire radial stiffness, axle 2", "Tires", (0, 1e9), **_POS, softbounds=(2e5, 4e6)),
+    _P("k_t3", 1.1e6, "N/m", "k_t3", "tire radial stiffness, axle 3", "Tires", (0, 1e9), **_POS, softbounds=(2e5, 4e6)),
+    _P("c_t1", 0.0, "N·s/m", "c_t1", "tire damping, axle 1", "Tires", (0, 1e6), softbounds=(0, 5e3)),
+    _P("c_t2", 0.0, "N·s/m", "c_t2", "tire damping, axle 2", "Tires", (0, 1e6), softbounds=(0, 5e3)),
+    _P("c_t3", 0.0, "N·s/m", "c_t3", "tire damping, axle 3", "Tires", (0, 1e6), softbounds=(0, 5e3)),
+    # cabin and seat
+    _P("k_c1", 80e3, "N/m", "k_C1", "front cabin mount stiffness", "Cabin and seat", (0, 1e8), **_POS, softbounds=(1e4, 5e5)),
+    _P("k_c2", 80e3, "N/m", "k_C2", "rear cabin mount stiffness", "Cabin and seat", (0, 1e8), **_POS, softbounds=(1e4, 5e5)),
+    _P("c_c1", 4e3, "N·s/m", "c_C1", "front cabin mount damping", "Cabin and seat", (0, 1e6), softbounds=(0, 2e4)),
+    _P("c_c2", 4e3, "N·s/m", "c_C2", "rear cabin mount damping", "Cabin and seat", (0, 1e6), softbounds=(0, 2e4)),
+    _P("k_seat", 12e3, "N/m", "k_s", "driver seat stiffness", "Cabin and seat", (0, 1e7), **_POS, softbounds=(2e3, 1e5)),
+    _P("c_seat", 0.8e3, "N·s/m", "c_s", "driver seat damping", "Cabin and seat", (0, 1e5), softbounds=(0, 5e3)),
+    # geometry (s measured rearward from the front axle)
+    _P("s_ch", 2.6, "m", "l1", "chassis centre of gravity behind the front axle", "Geometry", (-5, 15), softbounds=(0.5, 4.5)),
+    _P("s_2", 3.54, "m", "l1+l2", "axle 2 position behind the front axle", "Geometry", (0.1, 15), softbounds=(2.0, 6.0)),
+    _P("s_3", 4.74, "m", "l1+l3", "axle 3 position behind the front axle", "Geometry", (0.1, 15), softbounds=(2.5, 7.0)),
+    _P("s_c", 0.1, "m", "-", "cabin centre of gravity behind the front axle", "Geometry", (-5, 15), softbounds=(-1.5, 1.5)),
+    _P("s_cm1", -0.6, "m", "-", "front cabin mount behind the front axle", "Geometry", (-5, 15), softbounds=(-1.5, 1.5)),
+    _P("s_cm2", 0.9, "m", "-", "rear cabin mount behind the front axle", "Geometry", (-5, 15), softbounds=(-1.0, 2.0)),
+    _P("s_seat", 0.3, "m", "-", "driver seat behind the front axle", "Geometry", (-5, 15), softbounds=(-1.5, 1.5)),
+)
+
+SPECS_BY_NAME: dict[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER_SPECS}
+
+#: Control groups in the order the dashboard shows them.
+GROUPS: tuple[str, ...] = tuple(dict.fromkeys(spec.group for spec in PARAMETER_SPECS))
+
+
+def _check_value(spec: ParameterSpec, value: Any) -> float:
+    """Return ``value`` as float or raise ``ValueError`` naming the parameter and its range."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{spec.name} must be a number in {spec.range_text()}; got {value!r}") from None
+    lo, hi = spec.bounds
+    if not math.isfinite(number):
+        raise ValueError(f"{spec.name} must be finite, in {spec.range_text()}; got {number}")
+    below = number <= lo if spec.lower_open else number < lo
+    if below or number > hi:
+        raise ValueError(f"{spec.name} = {number:g} is outside its allowed range {spec.range_text()} ({spec.doc})")
+    return number
+
+
+class _SpecNumber(param.Number):
+    """A ``param.Number`` whose validation gives the project's ValueError text."""
+
+    __slots__ = ["spec"]
+
+    def __init__(self, spec: ParameterSpec, **kwargs):
+        self.spec = spec
+        super().__init__(
+            default=spec.default,
+            bounds=None,  # checked by _validate_value with a clearer message
+            softbounds=spec.softbounds,
+            doc=f"{spec.doc} [{spec.unit}] (paper: {spec.symbol}; allowed {spec.range_text()})",
+            label=f"{spec.name} [{spec.unit}]",
+            **kwargs,
+        )
+
+    def _validate_value(self, val, allow_None):
+        super()._validate_value(val, allow_None)
+        # the class attribute is created before .spec is set: skip that first call
+        if getattr(self, "spec", None) is not None:
+            _check_value(self.spec, val)
+
+
+class TruckParameters(param.Parameterized):
+    """All parameters of the half-truck models (SI units), T810 loaded defaults.
+
+    Unknown keyword names raise ``ValueError``; every value is validated
+    against its allowed range on assignment.  The paper's derived distances
+    (``l1`` .. ``l5``, ``y1``, ``y2``, ``r``, ``l_Ls``) are read-only properties.
+
+    Examples
+    --------
+    >>> p = TruckParameters(k_Ls=5e5)
+    >>> p.l_Ls
+    0.6
+    """
+
+    def __init__(self, **params: Any) -> None:
+        unknown = sorted(set(params) - set(SPECS_BY_NAME) - {"name"})
+        if unknown:
+            raise ValueError(f"unknown truck parameter(s) {unknown}; known: {', '.join(SPECS_BY_NAME)}")
+        super().__init__(**params)
+
+    # -- conversions ---------------------------------------------------------
+    def values(self) -> dict[str, float]:
+        """All parameter values as a plain ``{name: float}`` dict (table order)."""
+        return {spec.name: float(getattr(self, spec.name)) for spec in PARAMETER_SPECS}
+
+    def updated(self, **changes: float) -> "TruckParameters":
+        """A copy with some values changed (the original is left alone)."""
+        return TruckParameters(**{**self.values(), **changes})
+
+    @classmethod
+    def preset(cls, name: str) -> "TruckParameters":
+        """Parameters of a named preset in :data:`PRESETS`."""
+        if name not in PRESETS:
+            raise ValueError(f"unknown preset {name!r}; known: {list(PRESETS)}")
+        return cls(**PRESETS[name]["values"])
+
+    # -- cross-parameter checks ---------------------------------------------
+    def check(self, variant: str | None = None) -> None:
+        """Raise ``ValueError`` for combinations the models cannot represent."""
+        for spec in PARAMETER_SPECS:
+            _check_value(spec, getattr(self, spec.name))
+        if not self.s_3 > self.s_2:
+            raise ValueError(f"s_3 must be greater than s_2 (axle 3 behind axle 2); got s_2 = {self.s_2:g} m, s_3 = {self.s_3:g} m")
+        if not self.s_2 > 0:
+            raise ValueError(f"s_2 must be > 0 m (behind the front axle); got {self.s_2:g} m")
+        if abs(self.s_cm2 - self.s_cm1) < 1e-3:
+            raise ValueError(
+                f"the cabin mounts s_cm1 and s_cm2 must be at least 1 mm apart; got s_cm1 = {self.s_cm1:g} m, s_cm2 = {self.s_cm2:g} m"
+            )
+        if variant == "10dof" and not self.m_Ls > 0:
+            raise ValueError(f"m_Ls must be > 0 kg for 10dof (the pivot body needs mass; allowed (0, 10000] kg); got {self.m_Ls:g} kg")
+
+    # -- the paper's derived distances (read-only, for teaching) -------------
+    @property
+    def s_p(self) -> float:
+        """Bogie pivot position s_p = (s_2 + s_3)/2, m behind the front axle."""
+        return 0.5 * (self.s_2 + self.s_3)
+
+    @property
+    def l_Ls(self) -> float:
+        """Beam half-length l_Ls = (s_3 − s_2)/2, m."""
+        return 0.5 * (self.s_3 - self.s_2)
+
+    @property
+    def l1(self) -> float:
+        """Chassis CG to front axle, m (paper l1)."""
+        return self.s_ch
+
+    @property
+    def l2(self) -> float:
+        """Chassis CG to axle 2, m (paper l2)."""
+        return self.s_2 - self.s_ch
+
+    @property
+    def l3(self) -> float:
+        """Chassis CG to axle 3, m (paper l3)."""
+        return self.s_3 - self.s_ch
+
+    @property
+    def l4(self) -> float:
+        """Cabin CG to the front cabin mount, m (paper l4)."""
+        return self.s_c - self.s_cm1
+
+    @property
+    def l5(self) -> float:
+        """Cabin CG to the rear cabin mount, m (paper l5)."""
+        return self.s_cm2 - self.s_c
+
+    @property
+    def y1(self) -> float:
+        """Chassis CG to the front cabin mount, m (paper y1)."""
+        return self.s_ch - self.s_cm1
+
+    @property
+    def y2(self) -> float:
+        """Chassis CG to the rear cabin mount, m (paper y2; positive when the mount is ahead of the CG)."""
+        return self.s_ch - self.s_cm2
+
+    @property
+    def r(self) -> float:
+        """Cabin CG to the seat, m (paper r; positive when the seat is behind the cabin CG)."""
+        return self.s_seat - self.s_c
+
+    def derived_distances(self) -> dict[str, float]:
+        """The paper's distances l1..l5, y1, y2, r, l_Ls and the pivot s_p."""
+        return {k: getattr(self, k) for k in ("l1", "l2", "l3", "l4", "l5", "y1", "y2", "r", "l_Ls", "s_p")}
+
+
+for _spec in PARAMETER_SPECS:
+    TruckParameters.param.add_parameter(_spec.name, _SpecNumber(_spec))
+del _spec
+
+
+_DEFAULTS = {spec.name: spec.default for spec in PARAMETER_SPECS}
+
+#: Named parameter sets.  All are estimates: the paper publishes no values.
+PRESETS: dict[str, dict[str, Any]] = {
+    "T810 loaded (estimate)": {
+        "values": dict(_DEFAULTS),
+        "source": (
+            "Estimate for one side of a loaded Tatra T810 6x6 (about 15.5 t gross): wheelbase 3,540 + 1,200 mm, "
+            "portal rigid axles, front coil springs, rear tandem on 16-leaf springs, Renault D-range cab. "
+            "Masses split from the gross weight; stiffnesses chosen for 1.3-8.4 Hz 8-DOF modes. Not measured data."
+        ),
+    },
+    "T810 empty (estimate)": {
+        "values": {
+            **_DEFAULTS,
+            # ~7 t empty: 3.5 t per side minus unsprung, cabin and seat
+            "m_ch": 1300.0,
+            "I_ch": 4500.0,
+            "s_ch": 1.9,
+            "k_s2": 250e3,
+            "k_s3": 250e3,
+            "k_Ls": 250e3,
+        },
+        "source": (
+            "Estimate for one side of an empty T810 (about 7 t): chassis mass and inertia scaled down, "
+            "centre of gravity moved towards the engine, softer rear rates for the lightly loaded leaves. Not measured data."
+        ),
+    },
+}

@@ -1,0 +1,178 @@
+"""Exact time response on a uniform grid.
+
+The first-order-hold recurrence x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1] is
+exact for piecewise-linear road input.  Rather than stepping it in Python
+(as scipy.signal.lsim does), Φ is brought once into real modal form
+(2x2 rotation-scaling blocks) and the decoupled recursions run in a small
+compiled kernel (_kernels.py).  A defective or badly conditioned Φ (e.g. the
+rigid pitch mode of ``9dof-paper``) uses the compiled full-matrix recursion.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Iterator
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kernels import matrix_recursion, modal_recursion
+from .system import TruckModel
+
+__all__ = ["simulate", "SimulationResult", "check_time_grid", "check_road_input"]
+
+_MAX_EIGVEC_COND = 1e7
+
+
+def check_time_grid(t) -> tuple[np.ndarray, float]:
+    """Validate a uniform, increasing time grid; return it and its step."""
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"t must be a 1-D array of at least 2 samples; got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("t must be finite (no NaN or inf)")
+    steps = np.diff(t)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if not dt > 0 or np.any(steps <= 0):
+        raise ValueError("t must be strictly increasing")
+    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
+        raise ValueError(f"t must be uniform: steps range from {steps.min():.6g} s to {steps.max():.6g} s")
+    return t, dt
+
+
+def check_road_input(u, n_samples: int) -> np.ndarray:
+    """Validate road heights u of shape (N, 3), finite, in m."""
+    u = np.asarray(u, dtype=float)
+    if u.shape != (n_samples, 3):
+        raise ValueError(f"u must have shape (len(t), 3) = ({n_samples}, 3): road height under axles 1..3; got {u.shape}")
+    if not np.all(np.isfinite(u)):
+        bad = np.argwhere(~np.isfinite(u))[0]
+        raise ValueError(f"u must be finite: u[{bad[0]}, {bad[1]}] is {u[tuple(bad)]}")
+    return u
+
+
+class SimulationResult(Mapping):
+    """Time response with named outputs, computed on first access.
+
+    ``r["z_ch"]`` gives one output as an (N,) array; ``r.t`` the time grid,
+    ``r.x`` the state trajectory, ``r.units[name]`` the unit.  Iterating gives
+    every output name of the model.
+    """
+
+    def __init__(self, model: TruckModel, t: np.ndarray, u: np.ndarray, x: np.ndarray):
+        self.model, self.t, self.u, self.x = model, t, u, x
+        self.units = model.outputs.units
+        self._cache: dict[str, np.ndarray] = {}
+        self._u_rate: np.ndarray | None = None
+
+    def _road_rate(self) -> np.ndarray:
+        # only for the u̇ feedthrough of accelerations and tire forces with tire damping
+        if self._u_rate is None:
+            self._u_rate = np.gradient(self.u, self.t, axis=0)
+        return self._u_rate
+
+    def outputs(self, names) -> np.ndarray:
+        """Several outputs at once as an (N, len(names)) array."""
+        out = self.model.outputs
+        idx = out.index(names)
+        y = self.x @ out.C[idx].T + self.u @ out.D[idx].T
+        E = out.E[idx]
+        if np.any(E):
+            y += self._road_rate() @ E.T
+        return y
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._cache:
+            self._cache[name] = self.outputs([name])[:, 0]
+        return self._cache[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.model.outputs.names)
+
+    def __len__(self) -> int:
+        return len(self.model.outputs.names)
+
+    def __repr__(self) -> str:
+        return f"SimulationResult({self.model.variant!r}, {self.t.size} samples, {len(self)} outputs)"
+
+
+@dataclass(frozen=True)
+class _ModalPropagator:
+    """Real modal form of Φ: x = T·[p, q], each (p_j, q_j) a 2x2 rotation-scaling block."""
+
+    a: np.ndarray
+    b: np.ndarray
+    to_modal: np.ndarray  # (2m, n): [p; q] = to_modal @ x
+    to_state_T: np.ndarray  # (2m, n): x = [p, q] @ to_state_T
+    F: np.ndarray  # (4m, 3): modal forcing [from u[k]; from u[k+1]]
+
+
+def _modal_form(Phi: np.ndarray, G0: np.ndarray, G1: np.ndarray) -> _ModalPropagator | None:
+    """Diagonalize Φ; None when its eigenvectors are too ill-conditioned (defective Φ)."""
+    lam, V = np.linalg.eig(Phi)
+    if np.linalg.cond(V) > _MAX_EIGVEC_COND:
+        return None
+    keep = lam.imag >= 0  # one of each conjugate pair; real eigenvalues have real vectors
+    weight = np.where(lam[keep].imag > 0, 2.0, 1.0)
+    W = np.linalg.inv(V)[keep]
+    Vk = V[:, keep] * weight
+    to_modal = np.vstack([W.real, W.imag])
+    # x = Σ w·Re(v ξ) = Re(V)·p − Im(V)·q
+    return _ModalPropagator(
+        lam[keep].real.copy(),
+        lam[keep].imag.copy(),
+        to_modal,
+        np.ascontiguousarray(np.hstack([Vk.real, -Vk.imag]).T),
+        np.vstack([to_modal @ G0, to_modal @ G1]),
+    )
+
+
+def _propagator(model: TruckModel, dt: float):
+    """Discrete matrices and the modal form for ``dt``, cached on the model."""
+    key = ("modal", float(dt))
+    cache = model._discrete_cache
+    if key not in cache:
+        cache[key] = _modal_form(*model.discretize(dt))
+    return model.discretize(dt), cache[key]
+
+
+def simulate(model: TruckModel, t, u, x0=None) -> SimulationResult:
+    """Time response of ``model`` to road heights ``u`` under axles 1..3.
+
+    Exact for u linear between samples (first-order hold, block matrix
+    exponential); tire damping is handled through the state choice, without
+    differentiating the road.
+
+    Parameters
+    ----------
+    model : TruckModel
+    t : array_like (N,)
+        Uniform, increasing time grid, s.
+    u : array_like (N, 3)
+        Road height under axles 1, 2, 3, m (up positive).
+    x0 : array_like (2n,), optional
+        Initial state [q, q̇ − M⁻¹C_u u(0)]; default rest at static equilibrium.
+
+    Returns
+    -------
+    SimulationResult
+        Mapping of output name → (N,) array, e.g. ``r["z_ch"]``, ``r["a_z_s"]``,
+        ``r["F_t2"]``.
+    """
+    t, dt = check_time_grid(t)
+    u = check_road_input(u, t.size)
+    n = model.n_states
+    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
+    if x0.shape != (n,) or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 must be a finite array of shape ({n},)")
+    (Phi, G0, G1), modal = _propagator(model, dt)
+    if modal is None:
+        forcing = u[:-1] @ G0.T + u[1:] @ G1.T
+        x = matrix_recursion(Phi, forcing, x0)
+    else:
+        pq0 = modal.to_modal @ x0
+        m = modal.a.size
+        pq = modal_recursion(modal.a, modal.b, u, modal.F, pq0[:m], pq0[m:])
+        x = pq @ modal.to_state_T
+    return SimulationResult(model, t, u, x)

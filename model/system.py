@@ -1,0 +1,249 @@
+"""The state-space half-truck model with named outputs.
+
+States x = [q, q̇ − M⁻¹C_u u]: with that choice the road rate u̇ never drives
+the states, so a first-order-hold discretization is exact for piecewise-linear
+road input even with tire damping.
+
+    ẋ = A x + B u,   y = C_y x + D_y u + E_y u̇
+
+E_y is non-zero only with tire damping (c_t > 0), for accelerations and tire
+forces; it is an output feedthrough, never integrated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import numpy as np
+import scipy.linalg
+
+from .assembly import Matrices, assemble
+from .parameters import TruckParameters
+from .variants import VARIANT_NAMES, VARIANTS, Variant
+
+__all__ = ["TruckModel", "build_model", "OutputSet", "StaticEquilibrium"]
+
+_DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
+
+
+@dataclass(frozen=True)
+class OutputSet:
+    """Named linear outputs y = C x + D u + E u̇ (one row per name)."""
+
+    names: tuple[str, ...]
+    units: dict[str, str]
+    descriptions: dict[str, str]
+    C: np.ndarray
+    D: np.ndarray
+    E: np.ndarray
+
+    def index(self, names) -> np.ndarray:
+        """Row indices of ``names``; ValueError lists the known names."""
+        lookup = {n: i for i, n in enumerate(self.names)}
+        try:
+            return np.array([lookup[n] for n in names], dtype=int)
+        except KeyError as err:
+            raise ValueError(f"unknown output {err.args[0]!r}; known outputs: {', '.join(self.names)}") from None
+
+
+@dataclass(frozen=True)
+class StaticEquilibrium:
+    """Static deflection under gravity and the static tire loads (N, + = compression)."""
+
+    q: np.ndarray
+    tire_forces: np.ndarray  # (3,)
+    total_weight: float
+
+
+class TruckModel:
+    """A built half-truck model (see :func:`build_model`).
+
+    Attributes
+    ----------
+    variant : str
+    parameters : TruckParameters
+        A private copy: changing the caller's object later does not change the model.
+    dofs : tuple of str
+    M, C, K : ndarray (n, n)
+    K_u, C_u : ndarray (n, 3)
+        Road-height and road-rate input matrices.
+    A, B : ndarray
+        State matrices for x = [q, q̇ − M⁻¹C_u u].
+    outputs : OutputSet
+    """
+
+    def __init__(self, parameters: TruckParameters, variant: Variant, matrices: Matrices):
+        self.parameters = parameters
+        self.variant = variant.name
+        self.description = variant.description
+        self.matrices = matrices
+        self.dofs = matrices.dofs
+        self.M, self.C, self.K = matrices.M, matrices.C, matrices.K
+        self.K_u, self.C_u = matrices.K_u, matrices.C_u
+        n = len(self.dofs)
+        self.n_dof = n
+        Minv = np.linalg.inv(self.M)
+        self.Minv_C_u = Minv @ self.C_u
+        self.A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.C]])
+        self.B = np.vstack([self.Minv_C_u, Minv @ (self.K_u - self.C @ self.Minv_C_u)])
+        self.outputs = self._build_outputs()
+        self._discrete_cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def __repr__(self) -> str:
+        return f"TruckModel({self.variant!r}, {self.n_dof} DOF, {len(self.outputs.names)} outputs)"
+
+    @property
+    def n_states(self) -> int:
+        return 2 * self.n_dof
+
+    @property
+    def has_tire_damping(self) -> bool:
+        return bool(np.any(self.C_u))
+
+    # -- outputs ---------------------------------------------------------------
+    def _build_outputs(self) -> OutputSet:
+        n, dofs = self.n_dof, self.dofs
+        A_low, B_low = self.A[n:], self.B[n:]
+        Minv_C_u = self.Minv_C_u
+        zeros_u = np.zeros(3)
+        rows: list[tuple[str, str, str, np.ndarray, np.ndarray, np.ndarray]] = []
+
+        def add(name, unit, doc, c, d=zeros_u, e=zeros_u):
+            rows.append((name, unit, doc, np.asarray(c, float), np.asarray(d, float), np.asarray(e, float)))
+
+        eye = np.eye(n)
+        for i, dof in enumerate(dofs):
+            unit = _DOF_UNITS.get(dof, "m")
+            rate = "rad/s" if unit == "rad" else "m/s"
+            acc = "rad/s²" if unit == "rad" else "m/s²"
+            add(dof, unit, f"{dof} displacement from static equilibrium", np.r_[eye[i], np.zeros(n)])
+            add(f"v_{dof}", rate, f"{dof} velocity", np.r_[np.zeros(n), eye[i]], Minv_C_u[i])
+            add(f"a_{dof}", acc, f"{dof} acceleration", A_low[i], B_low[i], Minv_C_u[i])
+
+        # chassis motion at the axles and cabin mounts (the paper's x_ch1..3, x_chC1,2)
+        values = self.parameters.values()
+        s_ch = values["s_ch"]
+        for label, s in (("a1", 0.0), ("a2", values["s_2"]), ("a3", values["s_3"]), ("cm1", values["s_cm1"]), ("cm2", values["s_cm2"])):
+            row = np.zeros(2 * n)
+            row[dofs.index("z_ch")], row[dofs.index("th_ch")] = 1.0, s_ch - s
+            where = f"axle {label[1]}" if label.startswith("a") else f"cabin mount {label[2]}"
+            add(f"z_ch_{label}", "m", f"chassis displacement at {where}", row)
+
+        # element deflections (+ = extension: the upper point moves up relative to the lower)
+        short = {"suspension": "d_s", "leaf spring": "d_Ls", "cabin mount": "d_cm"}
+        for label, J in self.matrices.deflections.items():
+            if label == "beam pivot":
+                continue
+            kind, _, number = label.rpartition(" ")
+            name = f"{short[kind]}{number}" if kind in short else "d_" + label.replace(" ", "_")
+            add(name, "m", f"{label} extension (+ = rebound)", np.r_[J, np.zeros(n)])
+
+        # beam-end displacements (the paper's x_LLs1, x_LLs2)
+        if "th_b" in dofs:
+            for wheel in (2, 3):
+                J = self.matrices.deflections[f"leaf spring {wheel}"] + eye[dofs.index(f"z_w{wheel}")]
+                add(f"z_Ls{wheel}", "m", f"beam end over wheel {wheel}, displacement", np.r_[J, np.zeros(n)])
+
+        # dynamic tire force, + = more compression: k(u − z_w) + c(u̇ − ż_w)
+        for axle, (J, k, c) in enumerate(self.matrices.tires):
+            e_u = np.eye(3)[axle]
+            add(
+                f"F_t{axle + 1}",
+                "N",
+                f"dynamic tire force, axle {axle + 1} (+ = more compression)",
+                np.r_[-k * J, -c * J],
+                k * e_u - c * (J @ Minv_C_u),
+                c * e_u,
+            )
+        for axle in range(3):
+            add(f"u{axle + 1}", "m", f"road height under axle {axle + 1}", np.zeros(2 * n), np.eye(3)[axle])
+
+        names = tuple(r[0] for r in rows)
+        return OutputSet(
+            names,
+            {r[0]: r[1] for r in rows},
+            {r[0]: r[2] for r in rows},
+            np.array([r[3] for r in rows]),
+            np.array([r[4] for r in rows]),
+            np.array([r[5] for r in rows]),
+        )
+
+    # -- discretization --------------------------------------------------------
+    def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Exact first-order-hold discretization for step ``dt``.
+
+        Returns (Φ, Γ0, Γ1) with x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1], exact
+        when u is linear between samples.  Cached per step.
+        """
+        key = float(dt)
+        if key not in self._discrete_cache:
+            n, m = self.n_states, 3
+            block = np.zeros((n + 2 * m, n + 2 * m))
+            block[:n, :n] = self.A * dt
+            block[:n, n : n + m] = self.B * dt
+            block[n : n + m, n + m :] = np.eye(m)
+            E = scipy.linalg.expm(block)
+            Phi, G_a, G_b = E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
+            self._discrete_cache[key] = (Phi, G_a - G_b, G_b)
+        return self._discrete_cache[key]
+
+    # -- statics ---------------------------------------------------------------
+    def static_equilibrium(self) -> StaticEquilibrium:
+        """Deflection under gravity, K q = f_g, and the static tire loads.
+
+        Raises
+        ------
+        ValueError
+            When K is singular (``9dof-paper``: its chassis rests on axle 1 alone
+            and has no static equilibrium under its own weight).
+        """
+        K, f = self.K, self.matrices.gravity_force
+        if np.linalg.cond(K) > 1e12:
+            raise ValueError(
+                f"{self.variant} has no static equilibrium: its stiffness matrix is singular "
+                "(the chassis is not supported at the rear)"
+            )
+        q = np.linalg.solve(K, f)
+        forces = np.array([-k * (J @ q) for J, k, _ in self.matrices.tires])
+        return StaticEquilibrium(q, forces, self.matrices.total_weight)
+
+    # -- analyses (implemented in their own modules) -------------------------------
+    def modes(self):
+        """Modal analysis: see :func:`model.modal.modes`."""
+        from .modal import modes
+
+        return modes(self)
+
+    def frequency_response(self, f_hz, outputs=None, speed=None):
+        """Frequency response: see :func:`model.frequency.frequency_response`."""
+        from .frequency import frequency_response
+
+        return frequency_response(self, f_hz, outputs=outputs, speed=speed)
+
+
+def build_model(parameters: TruckParameters | None = None, variant: str = "9dof") -> TruckModel:
+    """Build one of the half-truck variants.
+
+    Parameters
+    ----------
+    parameters : TruckParameters, optional
+        Defaults to the T810 loaded estimate.  Copied, so later changes to it
+        do not alter the model.
+    variant : {"8dof", "9dof-paper", "9dof", "10dof"}
+
+    Returns
+    -------
+    TruckModel
+
+    Raises
+    ------
+    ValueError
+        For an unknown variant or a parameter combination the model cannot
+        represent (the message names the parameter and its allowed range).
+    """
+    if variant not in VARIANTS:
+        raise ValueError(f"unknown variant {variant!r}; choose one of {', '.join(VARIANT_NAMES)}")
+    parameters = TruckParameters() if parameters is None else parameters
+    parameters.check(variant)
+    values = parameters.values()
+    spec = VARIANTS[variant]
+    return TruckModel(TruckParameters(**values), spec, assemble(spec.elements, spec.dofs, values))
