@@ -82,6 +82,14 @@ class SimulationResult(Mapping):
             y += self._road_rate() @ E.T
         return y
 
+    def prefetch(self, names) -> None:
+        """Compute several outputs in one matrix product and cache them."""
+        missing = [n for n in dict.fromkeys(names) if n not in self._cache]
+        if missing:
+            y = self.outputs(missing)
+            for j, n in enumerate(missing):
+                self._cache[n] = y[:, j]
+
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self._cache:
             self._cache[name] = self.outputs([name])[:, 0]

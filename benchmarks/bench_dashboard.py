@@ -1,0 +1,52 @@
+"""Server-side latency of one slider change, headless, through the same callback the browser triggers.
+
+One change re-solves both compared variants (time response, frequency response,
+modes) and updates every view's data sources.  Each view is rendered into a
+Bokeh document first, so the updates pay the real model-change cost.
+
+    python benchmarks/bench_dashboard.py
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import panel as pn  # noqa: E402
+from bokeh.document import Document  # noqa: E402
+
+from dashboard.app import App  # noqa: E402
+
+GOAL_MS = 30.0
+
+
+def main(repeats: int = 40) -> None:
+    pn.extension("tabulator")
+    app = App()
+    doc = Document()
+    template = app.template()
+    template.server_doc(doc)  # a real document, as panel serve builds it
+    slider = app.controls.widgets["k_Ls"]
+    for i in range(5):  # warm-up (numba, caches)
+        slider.value = 4.1e5 + i * 1e3
+    times, solve = [], []
+    for i in range(repeats):
+        value = 4.5e5 + (i % 20) * 1e4 + i  # always a new value
+        t0 = time.perf_counter()
+        slider.value = value
+        times.append(1e3 * (time.perf_counter() - t0))
+        solve.append(app.state.result.compute_ms)
+        assert app.state.error == "" and app.state.result.parameters["k_Ls"] == value
+    med = statistics.median(times)
+    print(f"slider change -> both variants solved + all views updated: median {med:.1f} ms "
+          f"(p90 {sorted(times)[int(0.9 * len(times))]:.1f} ms, n={repeats}); goal <= {GOAL_MS:.0f} ms "
+          f"-> {'OK' if med <= GOAL_MS else 'MISSED'}")
+    print(f"  of which model solve (2 variants, {app.state.result.t.size:,} samples each): median {statistics.median(solve):.1f} ms")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,84 @@
+"""The served dashboard: ``panel serve dashboard/app.py``.
+
+Nothing is computed at import: every browser session calls :func:`create_app`,
+which builds its own state (from the factory) and its own views.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import panel as pn
+
+if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from dashboard.controls import Controls  # noqa: E402
+from dashboard.state import SessionState, create_state  # noqa: E402
+from dashboard.views.equations import EquationsView  # noqa: E402
+from dashboard.views.export import ExportView  # noqa: E402
+from dashboard.views.frequency import FrequencyView  # noqa: E402
+from dashboard.views.modes import ModesView  # noqa: E402
+from dashboard.views.schematic import SchematicView  # noqa: E402
+from dashboard.views.tire_loads import TireLoadsView  # noqa: E402
+from dashboard.views.time_response import TimeResponseView  # noqa: E402
+
+TITLE = "Tandem ride · Tatra T810 half truck: independent axles vs walking beam"
+ABOUT = (
+    "Linear state-space half-truck models of the Tatra T810 6x6 (one side). Parameters are **estimates** "
+    "(the source paper publishes none). z up, pitch nose-up, s rearward from the front axle."
+)
+
+
+class App:
+    """One session's dashboard: the state plus every view bound to it."""
+
+    def __init__(self, state: SessionState | None = None):
+        self.state = state if state is not None else create_state()
+        s = self.state
+        self.controls = Controls(state=s)
+        self.schematic = SchematicView(s)
+        self.time_response = TimeResponseView(state=s)
+        self.tire_loads = TireLoadsView(state=s)
+        self.frequency = FrequencyView(state=s)
+        self.modes = ModesView(state=s)
+        self.equations = EquationsView(state=s)
+        self.export = ExportView(state=s)
+        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
+        s.param.watch(self._show_error, "error")
+        self.tabs = pn.Tabs(
+            ("Time response", self.time_response),
+            ("Tire loads", self.tire_loads),
+            ("Frequency response", self.frequency),
+            ("Modes", self.modes),
+            ("Equations", self.equations),
+            ("Export / files", self.export),
+            dynamic=False,
+            sizing_mode="stretch_width",
+        )
+
+    def _show_error(self, event):
+        self.error.object = f"**Input rejected** (the plots keep the last valid result): {event.new}" if event.new else ""
+        self.error.visible = bool(event.new)
+
+    def template(self) -> pn.template.FastListTemplate:
+        return pn.template.FastListTemplate(
+            title=TITLE,
+            sidebar=[pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.controls],
+            main=[self.error, self.schematic, self.tabs],
+            sidebar_width=360,
+            accent="#1f5fbf",
+            theme_toggle=False,
+        )
+
+
+def create_app(state: SessionState | None = None) -> pn.template.FastListTemplate:
+    """The factory every browser session calls."""
+    return App(state).template()
+
+
+pn.extension("tabulator", notifications=False, sizing_mode="stretch_width")
+
+if __name__.startswith("bokeh"):  # served by `panel serve`
+    create_app().servable(title="Tandem ride")

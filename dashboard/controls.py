@@ -1,0 +1,120 @@
+"""Sidebar controls generated from the model's parameter table.
+
+Each truck parameter gets a slider with its unit, the paper's symbol and a
+tooltip; its soft range is the slider's, its hard range the typed-in limit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import panel as pn
+import param
+
+from model import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
+
+from .state import SessionState
+
+
+def _nice_step(lo: float, hi: float) -> float:
+    raw = (hi - lo) / 200
+    return 10 ** math.floor(math.log10(raw)) if raw > 0 else 0.01
+
+
+def parameter_widget(spec) -> pn.widgets.EditableFloatSlider:
+    """The slider of one truck parameter."""
+    lo, hi = spec.softbounds or spec.bounds
+    symbol = f" ({spec.symbol})" if spec.symbol not in ("-", spec.name) else ""
+    return pn.widgets.EditableFloatSlider(
+        name=f"{spec.name}{symbol} [{spec.unit}]",
+        start=lo,
+        end=hi,
+        fixed_start=spec.bounds[0],
+        fixed_end=spec.bounds[1],
+        step=_nice_step(lo, hi),
+        value=spec.default,
+        sizing_mode="stretch_width",
+        format="0[.]000a" if hi >= 1e4 else "0[.]000",
+    )
+
+
+def tooltip(spec) -> str:
+    return f"{spec.doc}. Paper symbol: {spec.symbol}. Allowed {spec.range_text()}."
+
+
+def with_tooltip(widget, text: str) -> pn.Row:
+    """A widget with an (i) tooltip beside it (sliders have no description of their own)."""
+    return pn.Row(widget, pn.widgets.TooltipIcon(value=text, width=20, margin=(30, 0, 0, 0)), sizing_mode="stretch_width")
+
+
+class Controls(pn.viewable.Viewer):
+    """All sidebar widgets of one session, kept in sync with its state."""
+
+    state = param.ClassSelector(class_=SessionState)
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        s = self.state
+        self.widgets = {spec.name: parameter_widget(spec) for spec in PARAMETER_SPECS}
+        for name, w in self.widgets.items():
+            w.param.watch(lambda e, name=name: s.set_value(name, e.new), "value")
+        self.beam_length = pn.widgets.EditableFloatSlider(
+            name="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, fixed_start=0.05, fixed_end=5.0, step=0.01,
+            value=s.values["s_3"] - s.values["s_2"], sizing_mode="stretch_width")
+        self.beam_length.param.watch(self._beam, "value")
+        self.distances = pn.pane.Markdown("", styles={"font-size": "9pt"}, margin=(0, 5))
+        self.reset = pn.widgets.Button(name="Reset to defaults", button_type="warning", sizing_mode="stretch_width")
+        self.reset.on_click(lambda *_: s.reset())
+        s.param.watch(self._sync, "values")
+        self._sync()
+
+    def _beam(self, event):
+        if abs(event.new - (self.state.values["s_3"] - self.state.values["s_2"])) > 1e-12:
+            self.state.set_beam_length(event.new)
+
+    def _sync(self, *_):
+        values = self.state.values
+        for name, w in self.widgets.items():
+            if w.value != values[name]:
+                w.value = values[name]
+        self.beam_length.value = round(values["s_3"] - values["s_2"], 6)
+        try:
+            d = TruckParameters(**values).derived_distances()
+            self.distances.object = "Paper's distances [m]: " + ", ".join(f"{k} = {v:.3g}" for k, v in d.items())
+        except ValueError:
+            pass
+
+    def _group(self, group: str):
+        widgets = [with_tooltip(w, tooltip(spec)) for spec, w in zip(PARAMETER_SPECS, self.widgets.values()) if spec.group == group]
+        beam = with_tooltip(self.beam_length, "Walking-beam length; moves s_2 and s_3 symmetrically about the bogie centre s_p.")
+        extra = {"Tandem / walking beam": [beam], "Geometry": [self.distances]}.get(group, [])
+        return pn.Card(*extra, *widgets, title=group, collapsed=group not in ("Tandem / walking beam",), sizing_mode="stretch_width")
+
+    def __panel__(self):
+        s = self.state
+        compare = pn.Card(
+            pn.widgets.Select.from_param(s.param.variant_a, name="variant A (solid)"),
+            pn.widgets.Select.from_param(s.param.variant_b, name="variant B (dashed)"),
+            pn.widgets.Select.from_param(s.param.preset, name="preset"),
+            pn.pane.Markdown(PRESETS[s.preset]["source"], styles={"font-size": "8.5pt"}),
+            self.reset,
+            title="Compare", sizing_mode="stretch_width",
+        )
+        road = pn.Card(
+            pn.widgets.RadioButtonGroup.from_param(s.param.road, sizing_mode="stretch_width"),
+            pn.widgets.EditableFloatSlider.from_param(s.param.speed, name="speed v [m/s]", step=0.1),
+            pn.widgets.EditableFloatSlider.from_param(s.param.bump_height, name="bump height [m]", step=0.005),
+            pn.widgets.EditableFloatSlider.from_param(s.param.ramp_length, name="ramp length [m]", step=0.05),
+            pn.widgets.EditableFloatSlider.from_param(s.param.plateau_length, name="plateau length [m]", step=0.05),
+            pn.widgets.FloatSlider.from_param(s.param.start_time, name="axle 1 meets the bump at [s]", step=0.1),
+            pn.widgets.Select.from_param(s.param.road_class, name="ISO 8608 class"),
+            pn.widgets.IntInput.from_param(s.param.road_seed, name="random seed"),
+            title="Road and bump", sizing_mode="stretch_width",
+        )
+        sim = pn.Card(
+            pn.widgets.EditableFloatSlider.from_param(s.param.duration, name="duration [s]", step=0.5),
+            pn.widgets.Select.from_param(s.param.dt, name="time step dt [s]"),
+            pn.widgets.RadioButtonGroup.from_param(s.param.quantity, sizing_mode="stretch_width"),
+            title="Simulation", sizing_mode="stretch_width",
+        )
+        return pn.Column(compare, road, sim, *[self._group(g) for g in GROUPS], sizing_mode="stretch_width")

@@ -1,0 +1,275 @@
+"""Per-session dashboard state: parameters in, model results out.
+
+One :class:`SessionState` per browser session, created by
+:func:`create_state`; nothing mutable is shared between sessions.  The state
+never computes physics itself: it asks ``model`` and keeps the answer.
+A rejected parameter combination sets :attr:`SessionState.error` and keeps
+the last valid :attr:`SessionState.result` on screen.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import param
+
+from model import (
+    PARAMETER_SPECS,
+    PRESETS,
+    VARIANT_NAMES,
+    Bump,
+    TruckParameters,
+    axle_positions,
+    build_model,
+    bump_inputs,
+    simulate,
+    time_grid,
+)
+from model.road import RoadCSV, load_road_csv
+
+__all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES"]
+
+DEFAULT_VALUES: dict[str, float] = {spec.name: spec.default for spec in PARAMETER_SPECS}
+QUANTITY_PREFIX = {"displacement": "", "velocity": "v_", "acceleration": "a_"}
+#: Frequency grid of every frequency plot (Hz).
+FREQUENCIES_HZ = np.logspace(np.log10(0.1), np.log10(50.0), 400)
+FREQUENCY_OUTPUTS = ("z_ch", "th_ch", "z_c", "a_z_c", "z_s", "a_z_s", "z_w1", "z_w2", "z_w3", "F_t1", "F_t2", "F_t3")
+
+
+@dataclass
+class VariantResult:
+    """Everything the views draw for one variant."""
+
+    variant: str
+    model: object
+    simulation: object
+    frequency: object
+    modes: object
+    static_tire_forces: np.ndarray | None
+
+
+@dataclass
+class Result:
+    """One valid solve of both compared variants."""
+
+    parameters: dict
+    t: np.ndarray
+    u: np.ndarray
+    variants: dict[str, VariantResult]
+    order: tuple[str, str]
+    speed: float
+    road_label: str
+    road_profile: tuple[np.ndarray, np.ndarray] | None  # (s, z) in distance, for the schematic
+    start_time: float
+    compute_ms: float = 0.0
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def a(self) -> VariantResult:
+        return self.variants[self.order[0]]
+
+    @property
+    def b(self) -> VariantResult:
+        return self.variants[self.order[1]]
+
+
+class SessionState(param.Parameterized):
+    """What one browser session has chosen and the model's answer to it."""
+
+    values = param.Dict(default=dict(DEFAULT_VALUES), doc="truck parameter values by name (SI)")
+    variant_a = param.Selector(default="8dof", objects=list(VARIANT_NAMES), doc="first compared variant (solid lines)")
+    variant_b = param.Selector(default="9dof", objects=list(VARIANT_NAMES), doc="second compared variant (dashed lines)")
+    preset = param.Selector(default=list(PRESETS)[0], objects=list(PRESETS), doc="named parameter set (all estimates)")
+
+    road = param.Selector(default="bump", objects=["bump", "ISO 8608 random", "uploaded CSV"], doc="road input")
+    bump_height = param.Number(0.1, bounds=(-0.5, 0.5), softbounds=(-0.3, 0.3), doc="bump height [m] (negative = pothole)")
+    ramp_length = param.Number(1.0, bounds=(0.05, 20.0), softbounds=(0.1, 5.0), doc="length of each smooth ramp [m]")
+    plateau_length = param.Number(1.0, bounds=(0.0, 50.0), softbounds=(0.0, 10.0), doc="length of the flat top [m]")
+    speed = param.Number(5.0, bounds=(0.5, 40.0), softbounds=(0.5, 30.0), doc="vehicle speed [m/s]")
+    start_time = param.Number(1.0, bounds=(0.0, 20.0), doc="time when axle 1 meets the bump [s]")
+    road_class = param.Selector(default="C", objects=list("ABCDEFGH"), doc="ISO 8608 road class")
+    road_seed = param.Integer(1, bounds=(0, 10_000), doc="random seed of the ISO 8608 profile")
+
+    duration = param.Number(25.0, bounds=(1.0, 120.0), softbounds=(2.0, 60.0), doc="simulated time [s] (the paper: 25 s)")
+    dt = param.Selector(default=0.002, objects=[0.0005, 0.001, 0.002, 0.005, 0.01], doc="time step [s]")
+
+    quantity = param.Selector(default="displacement", objects=list(QUANTITY_PREFIX), doc="what the time plots show")
+    magnification = param.Number(3.0, bounds=(0.5, 50.0), softbounds=(0.5, 20.0), doc="schematic displacement magnification")
+
+    schematic_variant = param.Selector(default="B", objects=["A", "B"], doc="which compared variant the schematic draws")
+    selected_mode = param.Parameter(default=None, doc="(variant, mode index) animated in the schematic, or None for the time response")
+
+    error = param.String(default="", doc="message of the last rejected input ('' when all is valid)")
+    result = param.Parameter(default=None, doc="last valid Result")
+    road_csv = param.Parameter(default=None, doc="uploaded RoadCSV")
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.recompute()
+
+    # -- inputs ------------------------------------------------------------
+    def set_value(self, name: str, value: float) -> None:
+        """Change one truck parameter (no-op when unchanged)."""
+        if self.values.get(name) != value:
+            self.values = {**self.values, name: float(value)}
+
+    def set_beam_length(self, length: float) -> None:
+        """Move s_2 and s_3 symmetrically about the bogie centre."""
+        centre = 0.5 * (self.values["s_2"] + self.values["s_3"])
+        self.values = {**self.values, "s_2": centre - 0.5 * length, "s_3": centre + 0.5 * length}
+
+    @param.depends("preset", watch=True)
+    def _load_preset(self) -> None:
+        self.values = dict(PRESETS[self.preset]["values"])
+
+    def reset(self) -> None:
+        """Back to the T810 loaded defaults and the default road and run."""
+        with param.parameterized.batch_call_watchers(self):
+            for name in ("variant_a", "variant_b", "road", "bump_height", "ramp_length", "plateau_length",
+                         "speed", "start_time", "road_class", "road_seed", "duration", "dt", "quantity", "magnification"):
+                setattr(self, name, self.param[name].default)
+            self.preset = self.param.preset.default
+            self.values = dict(DEFAULT_VALUES)
+
+    def load_parameters_json(self, text: str | bytes) -> None:
+        """Load a parameter JSON ({"parameters": {...}} or a flat {name: value}); errors go to ``error``."""
+        try:
+            data = json.loads(text)
+            data = data.get("parameters", data) if isinstance(data, dict) else None
+            if not isinstance(data, dict):
+                raise ValueError("the parameter JSON must be an object of name: value")
+            TruckParameters(**data)  # validates names and ranges
+            self.values = {**DEFAULT_VALUES, **{k: float(v) for k, v in data.items()}}
+        except (ValueError, TypeError) as err:
+            self.error = f"Parameter file rejected: {err}"
+
+    def load_road_csv(self, content: bytes) -> None:
+        """Use an uploaded road CSV; errors go to ``error`` and the road is unchanged."""
+        try:
+            road = load_road_csv(content)
+        except ValueError as err:
+            self.error = f"Road file rejected: {err}"
+            return
+        with param.parameterized.batch_call_watchers(self):
+            self.road_csv = road
+            self.road = "uploaded CSV"
+
+    def parameters_json(self) -> str:
+        """The current parameter set (and run settings) as JSON text."""
+        return json.dumps(
+            {
+                "parameters": self.values,
+                "variants": [self.variant_a, self.variant_b],
+                "road": self.road_settings(),
+                "simulation": {"duration_s": self.duration, "dt_s": self.dt},
+            },
+            indent=2,
+        )
+
+    def road_settings(self) -> dict:
+        return {
+            "kind": self.road,
+            "bump_height_m": self.bump_height,
+            "ramp_length_m": self.ramp_length,
+            "plateau_length_m": self.plateau_length,
+            "speed_mps": self.speed,
+            "start_time_s": self.start_time,
+            "iso_class": self.road_class,
+            "seed": self.road_seed,
+        }
+
+    # -- solving -------------------------------------------------------------
+    def _road(self, parameters: TruckParameters, t: np.ndarray):
+        positions = axle_positions(parameters)
+        if self.road == "bump":
+            bump = Bump(self.bump_height, self.ramp_length, self.plateau_length)
+            s = np.linspace(-2.0, bump.length + 2.0, 200)
+            profile = (s - self.speed * self.start_time, bump.height_at(s))  # axle-1 distance = v·t − v·t0
+            label = f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
+            return bump_inputs(t, bump, self.speed, positions, self.start_time), profile, label
+        if self.road == "ISO 8608 random":
+            from model.road import random_road_inputs
+
+            u, s, z = random_road_inputs(t, self.road_class, self.speed, positions, seed=self.road_seed)
+            lead = positions[-1]
+            return u, (s - lead, z), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
+        road: RoadCSV | None = self.road_csv
+        if road is None:
+            raise ValueError("no road CSV uploaded yet: upload one under Export / files, or choose the bump")
+        u = road.inputs(t, self.speed, positions)
+        profile = (road.x, road.heights) if road.kind == "distance" else None
+        return u, profile, f"uploaded {road.kind} CSV"
+
+    @param.depends("values", "variant_a", "variant_b", "road", "bump_height", "ramp_length", "plateau_length",
+                   "speed", "start_time", "road_class", "road_seed", "duration", "dt", "road_csv", watch=True)
+    def recompute(self) -> None:
+        """Solve both variants; on rejection keep the last result and set ``error``."""
+        started = time.perf_counter()
+        try:
+            result = self._solve()
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+            self.error = str(err)
+            return
+        result.compute_ms = 1e3 * (time.perf_counter() - started)
+        with param.parameterized.batch_call_watchers(self):
+            self.error = ""
+            self.result = result
+
+    def _solve(self) -> Result:
+        parameters = TruckParameters(**self.values)
+        t = time_grid(self.duration, float(self.dt))
+        u, profile, label = self._road(parameters, t)
+        variants: dict[str, VariantResult] = {}
+        for name in dict.fromkeys((self.variant_a, self.variant_b)):
+            model = build_model(parameters, name)
+            sim = simulate(model, t, u)
+            freq = model.frequency_response(FREQUENCIES_HZ, FREQUENCY_OUTPUTS, speed=self.speed)
+            try:
+                static = model.static_equilibrium().tire_forces
+            except ValueError:
+                static = None
+            variants[name] = VariantResult(name, model, sim, freq, model.modes(), static)
+            # every trace the views draw, in one matrix product
+            prefix = QUANTITY_PREFIX[self.quantity]
+            sim.prefetch([prefix + d for d in model.dofs] + ["a_z_s", "F_t1", "F_t2", "F_t3"])
+            check = sim.outputs(["z_ch", "a_z_s", "F_t1", "F_t2", "F_t3"])
+            if not np.all(np.isfinite(check)) or not np.all(np.isfinite(freq.combined)):
+                raise ArithmeticError(f"{name}: the response is not finite for these parameters")
+        return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed),
+                      label, profile, float(self.start_time))
+
+
+def create_state(**params) -> SessionState:
+    """A fresh state for one browser session (the factory every session calls)."""
+    return SessionState(**params)
+
+
+def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 800) -> tuple[np.ndarray, np.ndarray]:
+    """Min-max decimation that keeps every peak: at most ``max_points`` samples.
+
+    Each of max_points/2 buckets contributes its smallest and largest sample,
+    in time order.  Returned as float32: a 25,001-sample trace travels to the
+    browser as ~6 KB instead of 400 KB.
+    """
+    t = np.asarray(t)
+    y = np.asarray(y)
+    n = t.size
+    if n <= max_points:
+        return t.astype(np.float32), y.astype(np.float32)
+    buckets = max_points // 2
+    size = -(-n // buckets)
+    pad = buckets * size - n
+    yp = np.concatenate([y, np.full(pad, y[-1])]).reshape(buckets, size)
+    base = np.arange(buckets) * size
+    i_min, i_max = base + yp.argmin(axis=1), base + yp.argmax(axis=1)
+    idx = np.unique(np.minimum(np.concatenate([i_min, i_max, [0, n - 1]]), n - 1))
+    return t[idx].astype(np.float32), y[idx].astype(np.float32)
+
+
+def finite_or_none(x: float) -> float | None:
+    """A display value: None instead of NaN/inf."""
+    return float(x) if x is not None and math.isfinite(x) else None

@@ -1,0 +1,65 @@
+"""Downloads (time traces CSV, parameters JSON) and uploads (parameter JSON, road CSV)."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import panel as pn
+import param
+
+from ..state import SessionState
+
+TRACE_OUTPUTS = ("z_ch", "th_ch", "z_c", "th_c", "z_s", "a_z_s", "z_w1", "z_w2", "z_w3", "th_b", "F_t1", "F_t2", "F_t3")
+
+
+def traces_csv(result) -> str:
+    """Full-resolution time traces of both variants, columns '<variant>:<output>'."""
+    columns, names = [result.t], ["t [s]"]
+    for i in range(3):
+        columns.append(result.u[:, i])
+        names.append(f"u{i + 1} [m]")
+    for vr in (result.a, result.b):
+        units = vr.simulation.units
+        for out in TRACE_OUTPUTS:
+            if out in units:
+                columns.append(vr.simulation[out])
+                names.append(f"{vr.variant}:{out} [{units[out]}]")
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    np.savetxt(buf, np.column_stack(columns), delimiter=",", fmt="%.9g")
+    return buf.getvalue()
+
+
+class ExportView(pn.viewable.Viewer):
+    """Export and import controls."""
+
+    state = param.ClassSelector(class_=SessionState)
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename="tandem_ride_traces.csv", button_type="primary",
+                                                    label="Download time traces (CSV)")
+        self.json_download = pn.widgets.FileDownload(callback=self._json, filename="tandem_ride_parameters.json",
+                                                     label="Download parameters (JSON)")
+        self.json_upload = pn.widgets.FileInput(accept=".json", name="Load parameters (JSON)")
+        self.road_upload = pn.widgets.FileInput(accept=".csv,.txt", name="Upload road (CSV)")
+        self.json_upload.param.watch(lambda e: e.new and self.state.load_parameters_json(e.new), "value")
+        self.road_upload.param.watch(lambda e: e.new and self.state.load_road_csv(e.new), "value")
+
+    def _csv(self):
+        return io.StringIO(traces_csv(self.state.result)) if self.state.result else io.StringIO("")
+
+    def _json(self):
+        return io.StringIO(self.state.parameters_json())
+
+    def __panel__(self):
+        return pn.Column(
+            pn.pane.Markdown("### Export"), self.csv_download, self.json_download,
+            pn.pane.Markdown("### Import\n**Parameter JSON**: `{\"parameters\": {name: value}}` as downloaded above, or a flat object."),
+            self.json_upload,
+            pn.pane.Markdown("**Road CSV**: either `time_s, u1_m, u2_m, u3_m` (height under each axle) or "
+                             "`distance_m, height_m` (one profile, delayed per axle at the current speed); a header row is optional."),
+            self.road_upload,
+            sizing_mode="stretch_width",
+        )

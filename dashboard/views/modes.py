@@ -1,0 +1,68 @@
+"""Natural frequencies, damping ratios and labels of both variants; select one to animate it."""
+
+from __future__ import annotations
+
+import pandas as pd
+import panel as pn
+import param
+
+from ..state import SessionState
+
+
+def mode_rows(result) -> pd.DataFrame:
+    """One row per mode of both variants (rigid, oscillatory, overdamped)."""
+    rows = []
+    for slot, vr in (("A", result.a), ("B", result.b)):
+        md = vr.modes
+        osc = 0
+        for row in md.table():
+            index = None
+            if row["kind"] == "oscillatory":
+                index, osc = osc, osc + 1
+            rows.append({"slot": slot, "variant": vr.variant, "kind": row["kind"], "mode": row["label"],
+                         "f [Hz]": round(row["frequency_hz"], 3), "ζ": round(row["damping_ratio"], 3), "_index": index})
+    return pd.DataFrame(rows)
+
+
+class ModesView(pn.viewable.Viewer):
+    """Mode table; clicking an oscillatory mode animates it in the schematic."""
+
+    state = param.ClassSelector(class_=SessionState)
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ", "_index"]),
+                                          hidden_columns=["_index", "index"], selectable=1, disabled=True, show_index=False,
+                                          sizing_mode="stretch_width", height=460, layout="fit_data_stretch")
+        self.back = pn.widgets.Button(name="Back to the time response", button_type="default")
+        self.back.on_click(lambda *_: setattr(self.state, "selected_mode", None))
+        self.table.param.watch(self._select, "selection")
+        self.state.param.watch(self._update, ["result"])
+        self._update()
+
+    def _update(self, *_):
+        if self.state.result is not None:
+            self.table.value = mode_rows(self.state.result)
+            self.table.selection = []
+
+    def _select(self, event):
+        if not event.new:
+            return
+        row = self.table.value.iloc[event.new[0]]
+        if row["_index"] is None or pd.isna(row["_index"]):
+            return
+        slot = row["slot"]
+        with param.parameterized.batch_call_watchers(self.state):
+            self.state.schematic_variant = slot
+            self.state.selected_mode = (row["variant"], int(row["_index"]))
+
+    def __panel__(self):
+        return pn.Column(
+            pn.pane.Markdown(
+                "Damped modes from the eigenvalues λ of A: f = |λ|/2π, ζ = −Re λ/|λ| (as MATLAB `damp`). "
+                "Click an oscillatory mode to animate it in the schematic above."
+            ),
+            self.back,
+            self.table,
+            sizing_mode="stretch_width",
+        )

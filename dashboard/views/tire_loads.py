@@ -1,0 +1,81 @@
+"""Dynamic tire force per axle for both variants: the tandem's load equalization."""
+
+from __future__ import annotations
+
+import numpy as np
+import panel as pn
+import param
+from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
+
+from ..state import SessionState, decimate_minmax
+from .style import DASH, WIDTH, colour_of, make_figure
+
+
+class TireLoadsView(pn.viewable.Viewer):
+    """F_t1..F_t3 (N, + = more compression), A solid vs B dashed, and a summary table."""
+
+    state = param.ClassSelector(class_=SessionState)
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.x_range = Range1d(0, self.state.duration)
+        self.sources: dict[tuple[str, str], ColumnDataSource] = {}
+        self.figures = []
+        for axle in (1, 2, 3):
+            out = f"F_t{axle}"
+            fig = make_figure(f"Dynamic tire force, axle {axle} ({out}, + = more compression)", "F [N]", x_range=self.x_range, height=200)
+            items = []
+            for slot in ("A", "B"):
+                src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+                self.sources[(slot, out)] = src
+                r = fig.line("x", "y", source=src, color=colour_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
+                items.append(LegendItem(label=slot, renderers=[r]))
+            fig.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
+            self.figures.append(fig)
+        # the rear-axle difference shows the equalization directly
+        diff = make_figure("Rear load sharing F_t2 − F_t3 (0 = perfectly equal)", "ΔF [N]", x_range=self.x_range, height=200)
+        items = []
+        for slot in ("A", "B"):
+            src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+            self.sources[(slot, "dF23")] = src
+            r = diff.line("x", "y", source=src, color="#d62728", line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} F_t2 - F_t3")
+            items.append(LegendItem(label=slot, renderers=[r]))
+        diff.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
+        self.figures.append(diff)
+        self.table = pn.pane.HTML("", sizing_mode="stretch_width")
+        self.state.param.watch(self._update, ["result"])
+        self._update()
+
+    def _update(self, *_):
+        result = self.state.result
+        if result is None:
+            return
+        slots = {"A": result.a, "B": result.b}
+        rows = []
+        with pn.io.hold():
+            for (slot, out), src in self.sources.items():
+                sim = slots[slot].simulation
+                y = sim["F_t2"] - sim["F_t3"] if out == "dF23" else sim[out]
+                x, y = decimate_minmax(result.t, y)
+                src.data = dict(x=x, y=y)
+            for slot, vr in slots.items():
+                sim = vr.simulation
+                static = vr.static_tire_forces
+                cells = []
+                for axle in (1, 2, 3):
+                    F = sim[f"F_t{axle}"]
+                    rms = float(np.sqrt(np.mean(F**2)))
+                    st = f"{static[axle - 1] / 1e3:.1f}" if static is not None else "n/a"
+                    cells.append(f"<td>{st}</td><td>{rms / 1e3:.2f}</td><td>{F.min() / 1e3:.2f} / {F.max() / 1e3:.2f}</td>")
+                d23 = float(np.sqrt(np.mean((sim["F_t2"] - sim["F_t3"]) ** 2)))
+                rows.append(f"<tr><th>{slot}: {vr.variant}</th>{''.join(cells)}<td>{d23 / 1e3:.2f}</td></tr>")
+            head = "".join(f"<th>static {a} [kN]</th><th>r.m.s. dyn. {a} [kN]</th><th>min / max dyn. {a} [kN]</th>" for a in (1, 2, 3))
+            self.table.object = (
+                "<table class='loads'><tr><th></th>" + head + "<th>r.m.s. F_t2 − F_t3 [kN]</th></tr>" + "".join(rows) + "</table>"
+                "<p style='font-size:9pt'>Static loads from gravity through the model's static equilibrium "
+                "(9dof-paper has none: its chassis rests on axle 1 alone).</p>"
+            )
+            self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+
+    def __panel__(self):
+        return pn.Column(self.table, pn.GridBox(*self.figures, ncols=2, sizing_mode="stretch_width"), sizing_mode="stretch_width")

@@ -1,0 +1,227 @@
+"""Headless dashboard tests: no server, no browser.
+
+The data behind each view is compared with a direct call of the model, so a
+view that drew the wrong variant, a stale result or a mangled trace fails.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import panel as pn
+import pytest
+
+from dashboard.app import App
+from dashboard.state import FREQUENCIES_HZ, create_state, decimate_minmax
+from dashboard.views.export import traces_csv
+from model import Bump, TruckParameters, axle_positions, build_model, bump_inputs, simulate, time_grid
+
+
+@pytest.fixture
+def app():
+    a = App()
+    a.template()  # the served page builds without error
+    return a
+
+
+def direct(variant: str, duration=25.0, dt=0.002, speed=5.0, **changes):
+    """The model called directly, as a script would, with the dashboard's default road."""
+    p = TruckParameters(**changes)
+    t = time_grid(duration, dt)
+    u = bump_inputs(t, Bump(0.1, 1.0, 1.0), speed, axle_positions(p), 1.0)
+    return t, simulate(build_model(p, variant), t, u)
+
+
+def assert_trace_matches(source, t, y):
+    """Every plotted point is a sample of the direct trace at its time."""
+    x_plot = np.asarray(source.data["x"], dtype=float)
+    y_plot = np.asarray(source.data["y"], dtype=float)
+    assert x_plot.size > 100
+    idx = np.searchsorted(t, x_plot - 1e-6)
+    np.testing.assert_allclose(y_plot, y[idx], rtol=2e-6, atol=1e-6 * np.abs(y).max())
+
+
+def test_time_view_data_equals_direct_model_call(app):
+    """The chassis, seat and wheel traces of A (8dof) and B (9dof) are the model's own samples."""
+    view = app.time_response
+    for slot, variant in (("A", "8dof"), ("B", "9dof")):
+        t, r = direct(variant)
+        for out in ("z_ch", "th_ch", "z_s", "z_w2", "z_w3"):
+            assert_trace_matches(view.sources[(slot, out)], t, r[out])
+    # 8dof has no beam: its beam trace is empty, while 9dof's is not
+    assert len(view.sources[("A", "th_b")].data["x"]) == 0
+    assert len(view.sources[("B", "th_b")].data["x"]) > 0
+
+
+def test_decimation_keeps_peaks_and_limits_points():
+    """Min-max decimation keeps the extreme samples and at most max_points points."""
+    t = np.linspace(0, 25, 25001)
+    y = np.sin(2 * np.pi * 7.3 * t) * np.exp(-0.1 * t)
+    td, yd = decimate_minmax(t, y, 800)
+    assert td.size <= 802 and td.dtype == np.float32
+    assert yd.max() == pytest.approx(y.max(), rel=1e-6) and yd.min() == pytest.approx(y.min(), rel=1e-6)
+
+
+def test_slider_change_resolves_both_variants(app):
+    """Moving the k_Ls slider changes the 9dof result to exactly the direct model with that k_Ls."""
+    before = app.state.result
+    app.controls.widgets["k_Ls"].value = 7e5
+    assert app.state.result is not before and app.state.error == ""
+    t, r = direct("9dof", k_Ls=7e5)
+    assert_trace_matches(app.time_response.sources[("B", "z_ch")], t, r["z_ch"])
+    # the independent-axle variant does not use k_Ls: unchanged
+    t, r8 = direct("8dof")
+    assert_trace_matches(app.time_response.sources[("A", "z_ch")], t, r8["z_ch"])
+
+
+def test_quantity_switch_shows_accelerations(app):
+    """The acceleration switch plots a_z_s, the model's seat acceleration."""
+    app.state.quantity = "acceleration"
+    t, r = direct("9dof")
+    assert_trace_matches(app.time_response.sources[("B", "z_s")], t, r["a_z_s"])
+    assert "m/s²" in app.time_response.figures[4].yaxis.axis_label
+
+
+def test_variant_switching(app):
+    """Choosing 9dof-paper as B puts the paper's decoupled model behind every B view."""
+    app.state.variant_b = "9dof-paper"
+    t, r = direct("9dof-paper")
+    assert_trace_matches(app.time_response.sources[("B", "z_ch")], t, r["z_ch"])
+    assert app.state.result.b.variant == "9dof-paper"
+    rows = app.modes.table.value
+    assert "rigid body" in set(rows[rows.variant == "9dof-paper"]["kind"])
+
+
+def test_frequency_view_matches_model(app):
+    """The magnitude curve is |H| of the model's combined response at the current speed, in dB."""
+    view = app.frequency
+    view.output = "a_z_s"
+    m = build_model(TruckParameters(), "9dof")
+    fr = m.frequency_response(FREQUENCIES_HZ, ["a_z_s"], speed=5.0)
+    expected = 20 * np.log10(np.abs(fr.combined[:, 0]))
+    np.testing.assert_allclose(view.sources["B"].data["mag"], expected, rtol=1e-4, atol=1e-4)
+    view.road_input, view.scale = 2, "linear"
+    np.testing.assert_allclose(view.sources["B"].data["mag"], np.abs(fr.H[:, 0, 1]), rtol=1e-5)
+    # natural frequencies marked are the model's damped frequencies in range
+    md = m.modes()
+    np.testing.assert_allclose(np.sort(view.mode_sources["B"].data["x"]), md.frequency_hz[md.frequency_hz <= 50])
+
+
+def test_modes_table_matches_model(app):
+    """The mode table lists exactly the model's oscillatory frequencies for both variants."""
+    rows = app.modes.table.value
+    for variant in ("8dof", "9dof"):
+        md = build_model(TruckParameters(), variant).modes()
+        f = rows[(rows.variant == variant) & (rows.kind == "oscillatory")]["f [Hz]"].to_numpy()
+        np.testing.assert_allclose(f, np.round(md.frequency_hz, 3))
+
+
+def test_mode_selection_drives_schematic_state(app):
+    """Selecting an oscillatory row selects that mode and variant for the schematic."""
+    rows = app.modes.table.value
+    i = int(np.flatnonzero((rows.variant == "9dof") & (rows.kind == "oscillatory"))[0])
+    app.modes.table.selection = [i]
+    assert app.state.selected_mode == ("9dof", 0)
+    assert app.state.schematic_variant == "B"
+
+
+def test_reset_and_presets(app):
+    """A preset loads its values into the state, the model and the sliders; reset restores the defaults."""
+    app.state.preset = "T810 empty (estimate)"
+    assert app.state.result.parameters["m_ch"] == 1300.0
+    assert app.controls.widgets["m_ch"].value == 1300.0
+    app.controls.widgets["k_s1"].value = 3e5
+    app.state.variant_a = "10dof"  # rejected: m_Ls = 0
+    app.state.reset()
+    assert app.state.values == {n: v for n, v in TruckParameters().values().items()}
+    assert (app.state.variant_a, app.state.variant_b) == ("8dof", "9dof")
+    assert app.controls.widgets["m_ch"].value == 5550.0 and app.state.error == ""
+
+
+def test_rejected_combination_keeps_last_result_and_shows_message(app):
+    """s_3 < s_2 is rejected: the message names s_3, the plots keep the last valid data, no NaN."""
+    before = app.state.result
+    data_before = np.array(app.time_response.sources[("B", "z_ch")].data["y"])
+    app.controls.widgets["s_3"].value = 3.0
+    assert "s_3" in app.state.error
+    assert app.error.visible and "s_3" in app.error.object
+    assert app.state.result is before
+    np.testing.assert_array_equal(app.time_response.sources[("B", "z_ch")].data["y"], data_before)
+    app.controls.widgets["s_3"].value = 4.74
+    assert app.state.error == "" and not app.error.visible
+
+
+def test_10dof_needs_beam_mass_message(app):
+    """Selecting 10dof with m_Ls = 0 explains that m_Ls must be > 0."""
+    app.state.variant_b = "10dof"
+    assert "m_Ls" in app.state.error
+    app.controls.widgets["m_Ls"].value = 60.0
+    assert app.state.error == "" and app.state.result.b.variant == "10dof"
+
+
+def test_no_nan_reaches_any_source(app):
+    """Every data source behind every plot is finite."""
+    app.state.quantity = "velocity"
+    for view in (app.time_response, app.tire_loads):
+        for src in view.sources.values():
+            for col in src.data.values():
+                assert np.all(np.isfinite(np.asarray(col, dtype=float)))
+
+
+def test_tire_view_and_static_loads(app):
+    """The tire-force traces are the model's F_t1..3; the walking beam shares its static load equally."""
+    t, r = direct("9dof")
+    for axle in (1, 2, 3):
+        assert_trace_matches(app.tire_loads.sources[("B", f"F_t{axle}")], t, r[f"F_t{axle}"])
+    static = app.state.result.b.static_tire_forces
+    assert static[1] == pytest.approx(static[2], rel=1e-9)
+    assert "kN" in app.tire_loads.table.object
+
+
+def test_export_csv_and_json_roundtrip(app):
+    """The CSV holds the full-resolution traces; the parameter JSON loads back into a session."""
+    text = traces_csv(app.state.result)
+    header = text.splitlines()[0].split(",")
+    data = np.loadtxt(text.splitlines()[1:], delimiter=",")
+    t, r = direct("9dof")
+    np.testing.assert_allclose(data[:, header.index("9dof:z_ch [m]")], r["z_ch"], rtol=1e-8, atol=1e-12)
+    assert data.shape[0] == t.size
+    app.controls.widgets["k_Ls"].value = 6.5e5
+    saved = app.state.parameters_json()
+    other = create_state()
+    other.load_parameters_json(saved)
+    assert other.values["k_Ls"] == 6.5e5 and other.error == ""
+    other.load_parameters_json(json.dumps({"parameters": {"m_ch": -5}}))
+    assert "m_ch" in other.error and other.values["m_ch"] == 5550.0
+
+
+def test_road_csv_upload(app, tmp_path):
+    """A distance-profile CSV drives the run; a bad file gives a message with the line number."""
+    s = np.linspace(0, 300, 601)
+    z = 0.05 * np.sin(2 * np.pi * s / 10)
+    app.state.load_road_csv(("distance_m,height_m\n" + "\n".join(f"{a},{b}" for a, b in zip(s, z))).encode())
+    assert app.state.road == "uploaded CSV" and app.state.error == ""
+    u = app.state.result.u
+    assert np.abs(u).max() == pytest.approx(0.05, rel=1e-3)
+    before = app.state.result
+    app.state.load_road_csv(b"time,u1,u2,u3\n0,0,0,0\n0.1,0,abc,0\n")
+    assert "line 3" in app.state.error and app.state.result is before
+
+
+def test_sessions_are_independent():
+    """Two sessions, different sliders, different results: nothing is shared."""
+    a, b = App(), App()
+    a.controls.widgets["k_Ls"].value = 9e5
+    assert b.state.values["k_Ls"] == 4e5
+    assert a.state.result.b.model.K is not b.state.result.b.model.K
+    assert not np.allclose(a.state.result.b.simulation["z_ch"], b.state.result.b.simulation["z_ch"])
+
+
+def test_beam_length_control_moves_both_rear_axles(app):
+    """The beam-length slider moves s_2 and s_3 symmetrically about the bogie centre."""
+    centre = 0.5 * (3.54 + 4.74)
+    app.controls.beam_length.value = 1.6
+    assert app.state.values["s_2"] == pytest.approx(centre - 0.8)
+    assert app.state.values["s_3"] == pytest.approx(centre + 0.8)
+    assert app.state.result.parameters["s_3"] == pytest.approx(centre + 0.8)
