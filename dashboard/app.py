@@ -66,10 +66,12 @@ class App:
         return pn.template.FastListTemplate(
             title=TITLE,
             sidebar=[pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.controls],
-            main=[self.error, self.schematic, self.tabs],
+            main=[pn.Column(self.error, self.schematic, self.tabs, sizing_mode="stretch_width")],
             sidebar_width=360,
             accent="#1f5fbf",
             theme_toggle=False,
+            font="system-ui, -apple-system, Segoe UI, Roboto, sans-serif",
+            font_url="",  # no web font: the page must work offline
         )
 
 

@@ -21,21 +21,29 @@ def _nice_step(lo: float, hi: float) -> float:
     return 10 ** math.floor(math.log10(raw)) if raw > 0 else 0.01
 
 
-def parameter_widget(spec) -> pn.widgets.EditableFloatSlider:
-    """The slider of one truck parameter."""
+def parameter_widget(spec) -> pn.widgets.FloatSlider:
+    """The slider of one truck parameter.
+
+    Plain sliders, not EditableFloatSlider: each editable one adds a JS link,
+    and 40 of them cost seconds of page build time.
+    """
     lo, hi = spec.softbounds or spec.bounds
     symbol = f" ({spec.symbol})" if spec.symbol not in ("-", spec.name) else ""
-    return pn.widgets.EditableFloatSlider(
+    return pn.widgets.FloatSlider(
         name=f"{spec.name}{symbol} [{spec.unit}]",
         start=lo,
         end=hi,
-        fixed_start=spec.bounds[0],
-        fixed_end=spec.bounds[1],
         step=_nice_step(lo, hi),
         value=spec.default,
         sizing_mode="stretch_width",
         format="0[.]000a" if hi >= 1e4 else "0[.]000",
     )
+
+
+def set_slider(widget: pn.widgets.FloatSlider, value: float) -> None:
+    """Show ``value`` on a slider, widening its range when a preset or file goes beyond it."""
+    if math.isfinite(value):
+        widget.param.update(start=min(widget.start, value), end=max(widget.end, value), value=value)
 
 
 def tooltip(spec) -> str:
@@ -58,8 +66,8 @@ class Controls(pn.viewable.Viewer):
         self.widgets = {spec.name: parameter_widget(spec) for spec in PARAMETER_SPECS}
         for name, w in self.widgets.items():
             w.param.watch(lambda e, name=name: s.set_value(name, e.new), "value")
-        self.beam_length = pn.widgets.EditableFloatSlider(
-            name="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, fixed_start=0.05, fixed_end=5.0, step=0.01,
+        self.beam_length = pn.widgets.FloatSlider(
+            name="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, step=0.01,
             value=s.values["s_3"] - s.values["s_2"], sizing_mode="stretch_width")
         self.beam_length.param.watch(self._beam, "value")
         self.distances = pn.pane.Markdown("", styles={"font-size": "9pt"}, margin=(0, 5))
@@ -76,8 +84,10 @@ class Controls(pn.viewable.Viewer):
         values = self.state.values
         for name, w in self.widgets.items():
             if w.value != values[name]:
-                w.value = values[name]
-        self.beam_length.value = round(values["s_3"] - values["s_2"], 6)
+                set_slider(w, values[name])
+        length = round(values["s_3"] - values["s_2"], 6)
+        if length > 0:  # an invalid s_2/s_3 pair is the model's to reject, not the slider's
+            set_slider(self.beam_length, length)
         try:
             d = TruckParameters(**values).derived_distances()
             self.distances.object = "Paper's distances [m]: " + ", ".join(f"{k} = {v:.3g}" for k, v in d.items())
@@ -102,17 +112,17 @@ class Controls(pn.viewable.Viewer):
         )
         road = pn.Card(
             pn.widgets.RadioButtonGroup.from_param(s.param.road, sizing_mode="stretch_width"),
-            pn.widgets.EditableFloatSlider.from_param(s.param.speed, name="speed v [m/s]", step=0.1),
-            pn.widgets.EditableFloatSlider.from_param(s.param.bump_height, name="bump height [m]", step=0.005),
-            pn.widgets.EditableFloatSlider.from_param(s.param.ramp_length, name="ramp length [m]", step=0.05),
-            pn.widgets.EditableFloatSlider.from_param(s.param.plateau_length, name="plateau length [m]", step=0.05),
+            pn.widgets.FloatSlider.from_param(s.param.speed, name="speed v [m/s]", step=0.1),
+            pn.widgets.FloatSlider.from_param(s.param.bump_height, name="bump height [m]", step=0.005),
+            pn.widgets.FloatSlider.from_param(s.param.ramp_length, name="ramp length [m]", step=0.05),
+            pn.widgets.FloatSlider.from_param(s.param.plateau_length, name="plateau length [m]", step=0.05),
             pn.widgets.FloatSlider.from_param(s.param.start_time, name="axle 1 meets the bump at [s]", step=0.1),
             pn.widgets.Select.from_param(s.param.road_class, name="ISO 8608 class"),
             pn.widgets.IntInput.from_param(s.param.road_seed, name="random seed"),
             title="Road and bump", sizing_mode="stretch_width",
         )
         sim = pn.Card(
-            pn.widgets.EditableFloatSlider.from_param(s.param.duration, name="duration [s]", step=0.5),
+            pn.widgets.FloatSlider.from_param(s.param.duration, name="duration [s]", step=0.5),
             pn.widgets.Select.from_param(s.param.dt, name="time step dt [s]"),
             pn.widgets.RadioButtonGroup.from_param(s.param.quantity, sizing_mode="stretch_width"),
             title="Simulation", sizing_mode="stretch_width",

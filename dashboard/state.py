@@ -188,7 +188,7 @@ class SessionState(param.Parameterized):
         if self.road == "bump":
             bump = Bump(self.bump_height, self.ramp_length, self.plateau_length)
             s = np.linspace(-2.0, bump.length + 2.0, 200)
-            profile = (s - self.speed * self.start_time, bump.height_at(s))  # axle-1 distance = v·t − v·t0
+            profile = (s + self.speed * self.start_time, bump.height_at(s))  # axle 1 is at profile distance v·t
             label = f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
             return bump_inputs(t, bump, self.speed, positions, self.start_time), profile, label
         if self.road == "ISO 8608 random":

@@ -40,3 +40,43 @@ __all__ = [
     "load_road_csv",
     "RoadCSV",
 ]
+
+# Ride comfort, motion sickness, random roads and tire loads
+from .comfort import COMFORT_BANDS, apply_weighting, comfort_class, ride_comfort, weighting_gain, weighting_response
+from .loads import StaticLoads, TireLoadReport, static_axle_loads, tire_load_report, tire_loads_from_signals
+from .road import random_road_inputs
+from .roughness import ISO8608_GD_N0, iso8608_profile, road_psd
+from .stochastic import (
+    SpeedLimit,
+    SpeedSweep,
+    StochasticResponse,
+    VariantSweep,
+    max_safe_speed,
+    random_road_response,
+    speed_sweep,
+)
+
+__all__ += [
+    "ride_comfort",
+    "weighting_gain",
+    "weighting_response",
+    "apply_weighting",
+    "comfort_class",
+    "COMFORT_BANDS",
+    "iso8608_profile",
+    "road_psd",
+    "ISO8608_GD_N0",
+    "random_road_inputs",
+    "static_axle_loads",
+    "StaticLoads",
+    "tire_load_report",
+    "tire_loads_from_signals",
+    "TireLoadReport",
+    "random_road_response",
+    "StochasticResponse",
+    "speed_sweep",
+    "SpeedSweep",
+    "VariantSweep",
+    "max_safe_speed",
+    "SpeedLimit",
+]

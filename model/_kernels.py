@@ -12,7 +12,7 @@ import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
-def modal_recursion(a, b, u, F, p0, q0):  # pragma: no cover - compiled
+def modal_recursion(a, b, u, F, p0, q0, out):  # pragma: no cover - compiled
     """Run decoupled 2x2 real modal recursions driven by first-order-hold input.
 
     For each mode j, with ξ = p + i·q and λ = a + i·b::
@@ -21,11 +21,12 @@ def modal_recursion(a, b, u, F, p0, q0):  # pragma: no cover - compiled
         [Re g; Im g] = F[:2m] @ u[k] + F[2m:] @ u[k+1]
 
     u is (N, 3) and F (4m, 3).  The forcing is formed inside the loop so no
-    (N, 4m) temporary is allocated.  Returns (N, 2m): [p_0..p_{m-1}, q_0..q_{m-1}].
+    (N, 4m) temporary is allocated.  Fills and returns ``out`` (N, 2m):
+    [p_0..p_{m-1}, q_0..q_{m-1}] (allocated by numpy, which reuses freed
+    memory better than numba's allocator).
     """
     n_samples = u.shape[0]
     m = a.size
-    out = np.empty((n_samples, 2 * m))
     p = p0.copy()
     q = q0.copy()
     for j in range(m):
@@ -40,6 +41,11 @@ def modal_recursion(a, b, u, F, p0, q0):  # pragma: no cover - compiled
             gq = F[jq, 0] * u0 + F[jq, 1] * u1 + F[jq, 2] * u2 + F[jq1, 0] * v0 + F[jq1, 1] * v1 + F[jq1, 2] * v2
             pj = a[j] * p[j] - b[j] * q[j] + gp
             qj = b[j] * p[j] + a[j] * q[j] + gq
+            # a decayed mode would otherwise sit on subnormal numbers, which are ~100x slower everywhere after
+            if abs(pj) < 1e-280:
+                pj = 0.0
+            if abs(qj) < 1e-280:
+                qj = 0.0
             p[j] = pj
             q[j] = qj
             out[k + 1, j] = pj
@@ -48,10 +54,9 @@ def modal_recursion(a, b, u, F, p0, q0):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def matrix_recursion(Phi, forcing, x0):  # pragma: no cover - compiled
-    """x[k+1] = Φ x[k] + forcing[k]; returns (N+1, n)."""
+def matrix_recursion(Phi, forcing, x0, out):  # pragma: no cover - compiled
+    """x[k+1] = Φ x[k] + forcing[k]; fills and returns ``out`` (N+1, n)."""
     n_steps, n = forcing.shape
-    out = np.empty((n_steps + 1, n))
     for i in range(n):
         out[0, i] = x0[i]
     for k in range(n_steps):
@@ -59,5 +64,5 @@ def matrix_recursion(Phi, forcing, x0):  # pragma: no cover - compiled
             acc = forcing[k, i]
             for j in range(n):
                 acc += Phi[i, j] * out[k, j]
-            out[k + 1, i] = acc
+            out[k + 1, i] = acc if abs(acc) >= 1e-280 else 0.0
     return out

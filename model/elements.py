@@ -118,7 +118,8 @@ class Mass:
 class SpringDamper:
     """Linear spring ``k`` and damper ``c`` acting on the elongation J_a q − J_b q.
 
-    ``label`` names the deflection output (e.g. 'suspension 2').
+    By convention ``a`` is the upper end, so J_a q − J_b q is the extension
+    (+ = rebound).  ``label`` names the deflection output (e.g. 'suspension 2').
     """
 
     k: str | None

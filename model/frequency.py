@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ._blas import single_blas_thread
+
 import numpy as np
 
 __all__ = ["FrequencyResponse", "frequency_response", "axle_delays"]
@@ -85,6 +87,7 @@ def _check_frequencies(f_hz) -> np.ndarray:
     return f
 
 
+@single_blas_thread
 def frequency_response(model, f_hz, outputs=None, speed: float | None = None) -> FrequencyResponse:
     """Frequency response of ``outputs`` (default: all) on the grid ``f_hz``.
 

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ._blas import single_blas_thread
+
 __all__ = ["ModalAnalysis", "modes", "DOF_LABELS", "dominant_dof"]
 
 #: How a mode dominated by one DOF is called.
@@ -47,7 +49,9 @@ def _label(shape, M, dofs) -> str:
     if top == {"z_w2", "z_w3"} and share[order[1]] > 0.2:
         # the tandem's two wheels together: in phase (hop) or against each other (walk)
         ratio = shape[dofs.index("z_w2")] / shape[dofs.index("z_w3")]
-        return "tandem hop (wheels 2, 3 in phase)" if ratio.real > 0 else "beam walk (wheels 2, 3 in anti-phase)"
+        if "th_b" in dofs:
+            return "tandem hop (wheels 2, 3 in phase)" if ratio.real > 0 else "beam walk (wheels 2, 3 in anti-phase)"
+        return "rear axles hop in phase (wheels 2, 3)" if ratio.real > 0 else "rear axles tramp in anti-phase (wheels 2, 3)"
     first = DOF_LABELS.get(dofs[order[0]], dofs[order[0]])
     # name a strongly coupled second DOF too (e.g. "chassis bounce + chassis pitch")
     if share[order[1]] > 0.35:
@@ -120,6 +124,7 @@ def _normalize(shape: np.ndarray) -> np.ndarray:
     return shape / shape[k]
 
 
+@single_blas_thread
 def modes(model) -> ModalAnalysis:
     """Modal analysis of a :class:`~model.system.TruckModel`.
 

@@ -17,12 +17,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._blas import single_blas_thread
 from ._kernels import matrix_recursion, modal_recursion
 from .system import TruckModel
 
 __all__ = ["simulate", "SimulationResult", "check_time_grid", "check_road_input"]
 
-_MAX_EIGVEC_COND = 1e7
+_MAX_EIGVEC_COND = 1e5
 
 
 def check_time_grid(t) -> tuple[np.ndarray, float]:
@@ -60,8 +61,12 @@ class SimulationResult(Mapping):
     every output name of the model.
     """
 
-    def __init__(self, model: TruckModel, t: np.ndarray, u: np.ndarray, x: np.ndarray):
-        self.model, self.t, self.u, self.x = model, t, u, x
+    def __init__(self, model: TruckModel, t: np.ndarray, u: np.ndarray, coordinates: np.ndarray, to_state_T: np.ndarray | None = None):
+        # the trajectory is kept in the coordinates it was computed in (modal or state):
+        # outputs map from there directly, and the full state is formed only if asked for
+        self.model, self.t, self.u = model, t, u
+        self._coordinates, self._to_state_T = coordinates, to_state_T
+        self._x: np.ndarray | None = None if to_state_T is not None else coordinates
         self.units = model.outputs.units
         self._cache: dict[str, np.ndarray] = {}
         self._u_rate: np.ndarray | None = None
@@ -72,11 +77,21 @@ class SimulationResult(Mapping):
             self._u_rate = np.gradient(self.u, self.t, axis=0)
         return self._u_rate
 
+    @property
+    @single_blas_thread
+    def x(self) -> np.ndarray:
+        """State trajectory (N, 2n): x = [q, q̇ − M⁻¹C_u u]."""
+        if self._x is None:
+            self._x = self._coordinates @ self._to_state_T
+        return self._x
+
+    @single_blas_thread
     def outputs(self, names) -> np.ndarray:
         """Several outputs at once as an (N, len(names)) array."""
         out = self.model.outputs
         idx = out.index(names)
-        y = self.x @ out.C[idx].T + self.u @ out.D[idx].T
+        C = out.C[idx].T if self._to_state_T is None else self._to_state_T @ out.C[idx].T
+        y = self._coordinates @ C + self.u @ out.D[idx].T
         E = out.E[idx]
         if np.any(E):
             y += self._road_rate() @ E.T
@@ -117,9 +132,15 @@ class _ModalPropagator:
 
 
 def _modal_form(Phi: np.ndarray, G0: np.ndarray, G1: np.ndarray) -> _ModalPropagator | None:
-    """Diagonalize Φ; None when its eigenvectors are too ill-conditioned (defective Φ)."""
+    """Diagonalize Φ; None when Φ is (nearly) defective.
+
+    A rigid-body mode (``9dof-paper``) gives a Jordan pair at eigenvalue 1:
+    the eigenvectors are then nearly parallel and the modal path would lose
+    digits, so such Φ use the full-matrix recursion.
+    """
     lam, V = np.linalg.eig(Phi)
-    if np.linalg.cond(V) > _MAX_EIGVEC_COND:
+    gaps = np.abs(lam[:, None] - lam[None, :]) + np.eye(lam.size)
+    if gaps.min() < 1e-6 or np.linalg.cond(V) > _MAX_EIGVEC_COND:
         return None
     keep = lam.imag >= 0  # one of each conjugate pair; real eigenvalues have real vectors
     weight = np.where(lam[keep].imag > 0, 2.0, 1.0)
@@ -145,6 +166,7 @@ def _propagator(model: TruckModel, dt: float):
     return model.discretize(dt), cache[key]
 
 
+@single_blas_thread
 def simulate(model: TruckModel, t, u, x0=None) -> SimulationResult:
     """Time response of ``model`` to road heights ``u`` under axles 1..3.
 
@@ -177,10 +199,8 @@ def simulate(model: TruckModel, t, u, x0=None) -> SimulationResult:
     (Phi, G0, G1), modal = _propagator(model, dt)
     if modal is None:
         forcing = u[:-1] @ G0.T + u[1:] @ G1.T
-        x = matrix_recursion(Phi, forcing, x0)
-    else:
-        pq0 = modal.to_modal @ x0
-        m = modal.a.size
-        pq = modal_recursion(modal.a, modal.b, u, modal.F, pq0[:m], pq0[m:])
-        x = pq @ modal.to_state_T
-    return SimulationResult(model, t, u, x)
+        return SimulationResult(model, t, u, matrix_recursion(Phi, forcing, x0, np.empty((t.size, n))))
+    pq0 = modal.to_modal @ x0
+    m = modal.a.size
+    pq = modal_recursion(modal.a, modal.b, u, modal.F, pq0[:m], pq0[m:], np.empty((t.size, 2 * m)))
+    return SimulationResult(model, t, u, pq, modal.to_state_T)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ._blas import single_blas_thread
 from .assembly import Matrices, assemble
 from .parameters import TruckParameters
 from .variants import VARIANT_NAMES, VARIANTS, Variant
@@ -168,6 +169,7 @@ class TruckModel:
         )
 
     # -- discretization --------------------------------------------------------
+    @single_blas_thread
     def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact first-order-hold discretization for step ``dt``.
 
@@ -187,6 +189,7 @@ class TruckModel:
         return self._discrete_cache[key]
 
     # -- statics ---------------------------------------------------------------
+    @single_blas_thread
     def static_equilibrium(self) -> StaticEquilibrium:
         """Deflection under gravity, K q = f_g, and the static tire loads.
 
@@ -220,6 +223,7 @@ class TruckModel:
         return frequency_response(self, f_hz, outputs=outputs, speed=speed)
 
 
+@single_blas_thread
 def build_model(parameters: TruckParameters | None = None, variant: str = "9dof") -> TruckModel:
     """Build one of the half-truck variants.
 

@@ -42,8 +42,8 @@ class ExportView(pn.viewable.Viewer):
                                                     label="Download time traces (CSV)")
         self.json_download = pn.widgets.FileDownload(callback=self._json, filename="tandem_ride_parameters.json",
                                                      label="Download parameters (JSON)")
-        self.json_upload = pn.widgets.FileInput(accept=".json", name="Load parameters (JSON)")
-        self.road_upload = pn.widgets.FileInput(accept=".csv,.txt", name="Upload road (CSV)")
+        self.json_upload = pn.widgets.FileInput(accept=".json")
+        self.road_upload = pn.widgets.FileInput(accept=".csv,.txt")
         self.json_upload.param.watch(lambda e: e.new and self.state.load_parameters_json(e.new), "value")
         self.road_upload.param.watch(lambda e: e.new and self.state.load_road_csv(e.new), "value")
 

@@ -1,0 +1,400 @@
+"""Headless tests of the schematic view: geometry, kinematic rows, frames, rebuilding.
+
+No server and no browser.  The drawing is checked against the geometry
+parameters and the assembler's kinematics; the frames against the simulation
+they are sampled from; the browser callback (if ``node`` is installed) against
+the Python heights.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import panel as pn
+import param
+import pytest
+
+from dashboard.state import DEFAULT_VALUES, create_state
+from dashboard.views.schematic import (
+    FPS,
+    GROUPS,
+    MAX_FRAMES,
+    MODE_AMPLITUDE,
+    MODE_PHASES,
+    N_ROAD_SAMPLES,
+    PLAYER_INTERVAL_MS,
+    SchematicView,
+    drawing,
+    glyph_data,
+    mode_frames,
+    result_drawing,
+    road_profile,
+    schematic_frames,
+    time_frames,
+)
+from model import Bump, TruckParameters, build_model
+from model.variants import VARIANTS
+
+VALUES = dict(DEFAULT_VALUES)
+S_2, S_3, S_CH = VALUES["s_2"], VALUES["s_3"], VALUES["s_ch"]
+L_LS = 0.5 * (S_3 - S_2)
+
+
+@pytest.fixture(scope="module")
+def state():
+    return create_state()
+
+
+@pytest.fixture(scope="module")
+def profiled(state):
+    """The default result with a bump profile that is consistent with its inputs (axle 1 at speed·t)."""
+    r = state.result
+    bump = Bump(state.bump_height, state.ramp_length, state.plateau_length)
+    s = np.linspace(-2.0, bump.length + 2.0, 400)
+    return dataclasses.replace(r, road_profile=(s + r.speed * r.start_time, bump.height_at(s)))
+
+
+def chassis_x(d):
+    return d.points("chassis")[0]
+
+
+# -- static geometry ---------------------------------------------------------------
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_wheel_centres_at_minus_s(variant):
+    d = drawing(TruckParameters(), variant)
+    for i, s in enumerate((0.0, S_2, S_3), start=1):
+        x, y = d.points(f"wheel {i}")
+        assert x == pytest.approx([-s]) and y == pytest.approx([0.55])
+        assert d.part(f"wheel {i}").radius == pytest.approx(0.55)
+    x, y = d.points("road")
+    assert np.all(y == 0.0)  # road at 0 at rest
+
+
+def test_layout_of_the_bodies():
+    d = drawing(VALUES, "9dof")
+    x, y = d.points("chassis")
+    assert sorted(set(np.round(-x, 9))) == pytest.approx([-1.3, S_3 + 1.3])
+    assert sorted(set(y)) == pytest.approx([1.25, 1.55])
+    x, y = d.points("cabin")
+    assert sorted(set(np.round(-x, 9))) == pytest.approx([VALUES["s_cm1"] - 0.4, VALUES["s_cm2"] + 0.4])
+    assert min(y) == pytest.approx(1.9) and max(y) == pytest.approx(3.3)
+    x, y = d.points("seat")
+    assert np.mean(-x) == pytest.approx(VALUES["s_seat"]) and min(y) == pytest.approx(2.3)
+    colors = {p.name: p.color for p in d.parts if p.group == "bodies"}
+    assert colors["seat"] != colors["cabin"] != colors["chassis"]
+    styles = {g: s for g, _, s in GROUPS}
+    assert styles["springs"]["line_color"] != styles["dampers"]["line_color"]
+    # pivot on the chassis at s_p, between the beam ends
+    x, y = d.points("beam pivot")
+    assert np.mean(-x) == pytest.approx(0.5 * (S_2 + S_3))
+
+
+def test_beam_only_for_variants_with_th_b():
+    for name, spec in VARIANTS.items():
+        d = drawing(VALUES, name)
+        assert d.has("beam") == ("th_b" in spec.dofs), name
+    x, y = drawing(VALUES, "9dof").points("beam")
+    assert x == pytest.approx([-S_2, -S_3]) and y == pytest.approx([0.95, 0.95])
+
+
+def test_independent_rear_springs_only_for_8dof():
+    for name in VARIANTS:
+        springs = drawing(VALUES, name).names("springs")
+        independent = {"suspension 2: k_s2", "suspension 3: k_s3"} <= set(springs)
+        leaf = {"leaf spring 2: k_Ls", "leaf spring 3: k_Ls"} <= set(springs)
+        assert independent == (name == "8dof"), name
+        assert leaf == (name != "8dof"), name
+        assert "suspension 1: k_s1" in springs and "seat: k_seat" in springs
+
+
+def test_dampers_drawn_only_where_damping():
+    d = drawing(VALUES, "9dof")
+    assert "tire 1: k_t1" in d.names("tires")
+    assert not any("c_t1" in n for n in d.names("dampers"))  # c_t = 0 by default
+    d = drawing({**VALUES, "c_t1": 500.0}, "9dof")
+    assert any("c_t1" in n for n in d.names("dampers"))
+
+
+def test_changing_s3_moves_wheel_3():
+    d = drawing({**VALUES, "s_3": 5.0}, "9dof")
+    assert d.points("wheel 3")[0] == pytest.approx([-5.0])
+    assert d.points("beam")[0] == pytest.approx([-S_2, -5.0])
+    assert d.points("wheel 2")[0] == pytest.approx([-S_2])
+
+
+# -- kinematic rows ---------------------------------------------------------------------
+@pytest.mark.parametrize("mag", [1.0, 3.0])
+def test_chassis_bounce_row(mag):
+    d = drawing(VALUES, "9dof")
+    f = d.frame_vector(z_ch=0.1)
+    for name in ("chassis", "pivot bracket", "beam pivot", "beam"):
+        x, y = d.points(name, f, mag)
+        assert y - d.points(name)[1] == pytest.approx(0.1 * mag), name
+    for i in (1, 2, 3):
+        assert d.points(f"wheel {i}", f, mag)[1] == pytest.approx([0.55])
+    assert d.points("road", f, mag)[1] == pytest.approx(0.0)
+
+
+def test_chassis_pitch_row():
+    d = drawing(VALUES, "8dof")
+    f = d.frame_vector(th_ch=0.01)
+    x, y = d.points("chassis", f)
+    assert y - d.points("chassis")[1] == pytest.approx((S_CH - (-x)) * 0.01)
+    # the chassis end of suspension 3 moves like the chassis at s_3
+    x, y = d.points("suspension 3: k_s3", f)
+    assert y[-1] - d.points("suspension 3: k_s3")[1][-1] == pytest.approx((S_CH - S_3) * 0.01)
+
+
+def test_beam_pitch_row_front_end_up():
+    d = drawing(VALUES, "9dof")
+    f = d.frame_vector(th_b=0.01)
+    dy = d.points("beam", f)[1] - d.points("beam")[1]
+    assert dy == pytest.approx([+L_LS * 0.01, -L_LS * 0.01])  # MODEL.md: front end (wheel 2) moves +l_Ls·th_b
+    assert d.points("beam pivot", f)[1] == pytest.approx(d.points("beam pivot")[1])
+    assert d.points("chassis", f)[1] == pytest.approx(d.points("chassis")[1])
+
+
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_spring_ends_match_the_assembler(variant):
+    """End rows of every drawn spring differ by the assembler's elongation row (same kinematics)."""
+    p = TruckParameters(m_Ls=100.0) if variant == "10dof" else TruckParameters()
+    d = drawing(p, variant)
+    model = build_model(p, variant)
+    n = d.n_dof
+    checked = 0
+    for label, row in model.matrices.deflections.items():
+        name = next((nm for nm in d.names("springs") if nm.startswith(label + ":")), None)
+        if name is None:
+            continue
+        idx = d.part(name).index
+        diff = d.J[idx[-1], :n] - d.J[idx[0], :n]
+        assert np.allclose(diff, row) or np.allclose(diff, -row), label
+        checked += 1
+    assert checked >= 5
+
+
+def test_road_columns_move_only_the_road():
+    d = drawing(VALUES, "8dof")
+    f = d.frame_vector(u2=0.05)
+    assert d.points("tire 2: k_t2", f)[1][0] == pytest.approx(0.05)  # contact end on the road
+    assert d.points("wheel 2", f)[1] == pytest.approx([0.55])
+    x, y = d.points("road", f)
+    assert y[np.isclose(x, -S_2)] == pytest.approx([0.05])
+
+
+# -- frames -------------------------------------------------------------------------------
+def test_time_frames_follow_the_simulation(state):
+    r = state.result
+    name = r.order[1]
+    d, fr = schematic_frames(r, name)
+    sim = r.variants[name].simulation
+    assert fr.values.dtype == np.float32 and np.all(np.isfinite(fr.values))
+    assert fr.n == int(np.floor((sim.t[-1] - sim.t[0]) * FPS + 1e-9)) + 1 == 751
+    assert fr.times == pytest.approx(np.arange(fr.n) / FPS)
+    for k in (0, 37, 300, fr.n - 1):
+        expected = [np.interp(fr.times[k], sim.t, sim[dof]) for dof in d.dofs]
+        assert fr.values[k, : d.n_dof] == pytest.approx(expected, abs=1e-6, rel=1e-5)
+        assert fr.values[k, d.n_dof : d.n_dof + 3] == pytest.approx(
+            [np.interp(fr.times[k], r.t, r.u[:, i]) for i in range(3)], abs=1e-6)
+    assert not fr.mode
+
+
+def test_road_profile_samples_and_payload(profiled):
+    assert road_profile(profiled) is not None
+    d, fr = schematic_frames(profiled, "9dof")
+    assert d.road_s.size == N_ROAD_SAMPLES and d.n_cols == 9 + 3 + N_ROAD_SAMPLES
+    s, z = profiled.road_profile
+    k = 45  # t = 1.5 s: axle 1 half way over the bump
+    road = fr.values[k, d.n_dof + 3 :]
+    assert road == pytest.approx(np.interp(profiled.speed * fr.times[k] - d.road_s, s, z), abs=1e-6)
+    assert road.max() > 0.05
+    # under each axle the drawn road is the input u_i
+    x, y = d.points("road", fr.values[k].astype(float))
+    for i, pos in enumerate((0.0, S_2, S_3)):
+        assert np.interp(-pos, x[::-1], y[::-1]) == pytest.approx(fr.values[k, d.n_dof + i], abs=5e-3)
+    assert fr.nbytes < 300_000, fr.nbytes  # 25 s run, the largest frame vector
+
+
+def test_inconsistent_profile_is_not_drawn(profiled):
+    s, z = profiled.road_profile
+    wrong = dataclasses.replace(profiled, road_profile=(s - 3.0, z))
+    assert road_profile(wrong) is None
+    d = result_drawing(wrong, "9dof")
+    assert d.road_s.size == 0 and d.n_cols == 12  # straight segments through u1..u3
+
+
+def test_long_run_is_strided(state):
+    s = create_state(duration=60.0, dt=0.005)
+    fr = time_frames(s.result, "8dof")
+    assert fr.n == MAX_FRAMES and fr.times[0] == 0.0 and fr.times[-1] == pytest.approx(60.0)
+    assert fr.dt == pytest.approx(60.0 / (MAX_FRAMES - 1))
+
+
+def test_nan_never_reaches_the_frames(state):
+    r = state.result
+    u = r.u.copy()
+    u[100:200, 1] = np.nan
+    fr = time_frames(dataclasses.replace(r, u=u), "9dof")
+    assert np.all(np.isfinite(fr.values))
+    d = result_drawing(r, "9dof")
+    data = glyph_data(d, np.full(d.n_cols, np.nan), 3.0)
+    assert all(np.all(np.isfinite(ys)) for ys in data["springs"]["ys"])
+
+
+def _beam_walk(result, name="9dof"):
+    labels = result.variants[name].modes.labels
+    return next(i for i, lab in enumerate(labels) if "beam walk" in lab)
+
+
+def test_mode_frames_one_cycle(state):
+    r = state.result
+    i = _beam_walk(r)
+    d = result_drawing(r, "9dof", road=False)
+    fr = mode_frames(r, "9dof", i, d)
+    assert fr.mode and fr.n == MODE_PHASES and "beam walk" in fr.title and "Hz" in fr.title
+    assert fr.times == pytest.approx(2 * np.pi * np.arange(MODE_PHASES) / MODE_PHASES)
+    shape = r.variants["9dof"].modes.shapes[:, i]
+    q = fr.values[:, : d.n_dof].astype(float)
+    scale = np.max(np.abs(q)) / np.max(np.abs(shape))
+    assert q == pytest.approx(scale * np.real(shape[None, :] * np.exp(1j * fr.times)[:, None]), abs=1e-5)
+    # a closed cycle: frame N would be frame 0 again (cos/sin at 2π)
+    assert np.real(shape * np.exp(2j * np.pi)) * scale == pytest.approx(q[0], abs=1e-5)
+    moved = np.abs(q @ d.J[:, : d.n_dof].T).max()
+    assert moved == pytest.approx(MODE_AMPLITUDE, rel=1e-4)
+    th_b = fr.values[:, d.dofs.index("th_b")]
+    assert np.ptp(th_b) > 0.01  # the beam pitches
+    assert np.all(fr.values[:, d.n_dof :] == 0)  # flat road
+
+
+# -- the view -------------------------------------------------------------------------------
+def test_view_pushes_frames_and_player(state):
+    v = SchematicView(state)
+    assert v.drawing.variant == state.result.order[1]  # schematic_variant "B"
+    assert v.player.end == v.frames.n - 1 and v.player.interval <= PLAYER_INTERVAL_MS <= 33
+    assert v.player.loop_policy == "loop"
+    f = v.frames_source.data["f"]
+    assert f.dtype == np.float32 and f.size == v.frames.n * v.drawing.n_cols
+    assert v.meta_source.data["nframe"] == [v.frames.n] and v.meta_source.data["ncol"] == [v.drawing.n_cols]
+    assert v.payload_bytes < 300_000
+    # the pushed glyph heights are those of the current frame
+    k = v.player.value
+    ref = glyph_data(v.drawing, v.frames.values[k].astype(float), state.magnification)
+    for group, kind, _ in GROUPS:
+        key = "y" if kind == "circle" else "ys"
+        got, want = v.sources[group].data[key], ref[group][key]
+        assert len(got) == len(want)
+        if kind != "circle":
+            for a, b in zip(got, want):
+                assert np.allclose(a, b)
+
+
+def test_view_rebuilds_on_parameter_change():
+    s = create_state()
+    v = SchematicView(s)
+    assert v.drawing.points("wheel 3")[0] == pytest.approx([-S_3])
+    s.set_value("s_3", 5.0)
+    assert v.drawing.points("wheel 3")[0] == pytest.approx([-5.0])
+    wheels = v.sources["wheels"].data
+    assert wheels["x"][wheels["name"].index("wheel 3")] == pytest.approx(-5.0)
+    assert max(v.box_source.data["x"]) - min(v.box_source.data["x"]) == pytest.approx(5.0 + 4.0)
+
+
+def test_view_variant_toggle():
+    s = create_state()
+    v = SchematicView(s)
+    assert v.drawing.has("beam") and len(v.sources["beam"].data["xs"]) == 1
+    assert set(v.toggle.options) == {"A: 8dof", "B: 9dof"}
+    v.toggle.value = "A"
+    assert s.schematic_variant == "A" and v.drawing.variant == "8dof"
+    assert not v.drawing.has("beam") and len(v.sources["beam"].data["xs"]) == 0
+    s.schematic_variant = "B"
+    assert v.toggle.value == "B" and v.drawing.has("beam")
+
+
+def test_view_mode_and_back():
+    s = create_state()
+    v = SchematicView(s)
+    time_n, time_title = v.frames.n, v.figure.title.text
+    i = _beam_walk(s.result)
+    s.selected_mode = ("9dof", i)
+    assert v.frames.mode and v.player.end == MODE_PHASES - 1
+    assert "beam walk" in v.figure.title.text and v.meta_source.data["mode"] == [1]
+    s.selected_mode = ("9dof", 99)  # not a mode: the time response, no crash
+    assert not v.frames.mode
+    s.selected_mode = ("9dof", i)
+    s.selected_mode = None
+    assert not v.frames.mode and v.frames.n == time_n and v.figure.title.text == time_title
+    # a mode of the other variant is drawn as that variant; picking a variant returns to its time response
+    s.selected_mode = ("8dof", 0)
+    assert v.drawing.variant == "8dof" and v.frames.mode
+    assert s.schematic_variant == "A" and v.toggle.value == "A"  # the toggle shows what is drawn
+    v.toggle.value = "B"
+    assert s.selected_mode is None and v.drawing.variant == "9dof" and not v.frames.mode
+    # as the modes table sets them: both at once
+    with param.parameterized.batch_call_watchers(s):
+        s.schematic_variant = "A"
+        s.selected_mode = ("8dof", 1)
+    assert v.drawing.variant == "8dof" and v.frames.mode and "mode 2" in v.figure.title.text
+
+
+def test_empty_when_no_result():
+    s = create_state(variant_a="10dof")  # m_Ls = 0 is rejected for 10dof: no result
+    assert s.result is None
+    v = SchematicView(s)
+    assert v.drawing is None and v.frames is None
+    assert all(len(src.data.get("xs", src.data.get("x"))) == 0 for src in v.sources.values())
+    assert v.player.end >= 1
+    pn.panel(v).get_root()
+
+
+def test_builds_a_bokeh_model():
+    v = SchematicView(create_state())
+    root = pn.panel(v).get_root()
+    assert root is not None
+    callbacks = [cb for m in root.references() for cb in getattr(m, "js_property_callbacks", {}).get("change:value", [])]
+    assert len(callbacks) >= 2  # player and magnification slider
+    assert all("frames" in cb.args and "player" in cb.args for cb in callbacks)
+
+
+@pytest.mark.skipif(shutil.which("node") is None, reason="node not installed")
+def test_browser_callback_matches_python(profiled):
+    """Run the view's JS callback in node with plain objects standing in for the Bokeh models."""
+    s = create_state()
+    v = SchematicView(s)
+    s.result = profiled  # road profile drawn
+    assert v.drawing.road_s.size == N_ROAD_SAMPLES
+    k, mag = 52, 7.5
+
+    def data(src):
+        return {key: (val.tolist() if isinstance(val, np.ndarray) else [x.tolist() if isinstance(x, np.ndarray) else x for x in val])
+                for key, val in src.data.items()}
+
+    names = ["frames", "geom", "jac", "meta"] + [f"src_{g}" for g, _, _ in GROUPS]
+    sources = [v.frames_source, v.geometry_source, v.jacobian_source, v.meta_source] + [v.sources[g] for g, _, _ in GROUPS]
+    objs = {n: {"data": data(src)} for n, src in zip(names, sources)}
+    script = (
+        f"const objs = {json.dumps(objs)};\n"
+        "for (const o of Object.values(objs)) { o.change = {emit() {}}; }\n"
+        f"const player = {{value: {k}}}, slider = {{value: {mag}}}, label = {{text: ''}};\n"
+        f"const cb = new Function('player', 'slider', 'label', {', '.join(repr(n) for n in names)}, {json.dumps(v.js_code)});\n"
+        f"cb(player, slider, label, {', '.join(f'objs[{n!r}]' for n in names)});\n"
+        "const out = {label: label.text};\n"
+        f"for (const g of {json.dumps([g for g, _, _ in GROUPS])}) {{ const d = objs['src_' + g].data; out[g] = d.ys || d.y; }}\n"
+        "console.log(JSON.stringify(out));\n"
+    )
+    run = subprocess.run(["node", "-"], input=script, capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert out["label"] == f"t = {k / FPS:.2f} s"
+    ref = glyph_data(v.drawing, v.frames.values[k].astype(float), mag)
+    for group, kind, _ in GROUPS:
+        if kind == "circle":
+            assert np.allclose(out[group], ref[group]["y"], atol=1e-5)
+        else:
+            assert len(out[group]) == len(ref[group]["ys"])
+            for a, b in zip(out[group], ref[group]["ys"]):
+                assert np.allclose(a, b, atol=1e-5), group

@@ -1,0 +1,375 @@
+"""Tests of model.stochastic (random-road response, speed sweeps) and road.random_road_inputs.
+
+The frequency-domain results are checked against independent computations:
+closed forms of the ISO 8608 PSD, brute-force integrals on dense uniform grids,
+long time-domain simulations of random roads, and time-domain bump crossings
+weighted by the causal ISO 2631 filters of model.comfort.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from scipy.integrate import trapezoid
+
+from model import TruckParameters, build_model, simulate
+from model.comfort import ride_comfort, weighting_gain
+from model.road import Bump, axle_positions, bump_inputs, random_road_inputs, time_grid
+from model.roughness import ISO8608_GD_N0, N0, profile_rms, temporal_road_psd
+from model.stochastic import (
+    StochasticResponse,
+    SpeedSweep,
+    max_safe_speed,
+    random_road_response,
+    speed_sweep,
+)
+
+P = TruckParameters()
+
+
+@pytest.fixture(scope="module")
+def models():
+    return {v: build_model(P, v) for v in ("8dof", "9dof", "9dof-paper")}
+
+
+# ---------------------------------------------------------------------------
+# random_road_inputs
+# ---------------------------------------------------------------------------
+
+
+def test_random_road_inputs_delays_and_band():
+    v, dt = 12.0, 0.005
+    t = time_grid(40.0, dt)
+    pos = axle_positions(P)
+    u, s, z = random_road_inputs(t, "D", v, pos, seed=7)
+    assert u.shape == (t.size, 3)
+    assert s[-1] >= v * t[-1] + pos[2]  # axle 3 covers the whole run on the profile
+    # axle i is at profile distance s_3 − s_i + v t: axle 3 starts at the profile start
+    for i in range(3):
+        np.testing.assert_allclose(u[:, i], np.interp(pos[2] - pos[i] + v * t, s, z), atol=1e-15)
+    assert u[0, 2] == pytest.approx(z[0])
+    # the same seed gives the same road; the band is ISO 8608's 0.011..2.83 cycles/m
+    np.testing.assert_array_equal(random_road_inputs(t, "D", v, pos, seed=7)[0], u)
+    dn = 1.0 / s[-1]
+    k = np.arange(math.ceil(0.011 / dn), math.floor(2.83 / dn) + 1)
+    discrete_var = np.sum(ISO8608_GD_N0["D"] * (k * dn / N0) ** -2 * dn)  # Σ A_k²/2 over the harmonics
+    assert np.var(z[:-1]) == pytest.approx(discrete_var, rel=1e-9)
+    with pytest.raises(ValueError, match="dx_m"):
+        random_road_inputs(t, "C", v, pos, dx_m=0.2)  # Nyquist 2.5 < 2.83 cycles/m
+    with pytest.raises(ValueError, match="speed"):
+        random_road_inputs(t, "C", 0.0, pos)
+    with pytest.raises(ValueError, match="road_class"):
+        random_road_inputs(t, "Z", v, pos)
+
+
+# ---------------------------------------------------------------------------
+# random_road_response against closed forms and brute-force integrals
+# ---------------------------------------------------------------------------
+
+
+def test_road_input_rms_is_the_iso_band_rms(models):
+    m = models["8dof"]
+    for v in (5.0, 20.0):
+        r = random_road_response(m, "C", v, outputs=["u1", "u3"])
+        assert isinstance(r, StochasticResponse)
+        # H = 1 (with a pure delay for axle 3): the band r.m.s. of the road itself
+        expected = profile_rms("C", 0.011, 2.83)
+        assert r.rms["u1"] == pytest.approx(expected, rel=1e-6)
+        assert r.rms["u3"] == pytest.approx(expected, rel=1e-6)
+        assert r.f_band == pytest.approx((v * 0.011, v * 2.83))
+    # unbounded band: sqrt(Gd(n0) n0² / n_min), through the analytic tail
+    r = random_road_response(m, "B", 15.0, outputs=["u1"], n_max=math.inf)
+    assert r.rms["u1"] == pytest.approx(math.sqrt(ISO8608_GD_N0["B"] * N0**2 / 0.011), rel=1e-6)
+
+
+def _brute_force(model, v, name, weighting=None, n=400_001):
+    f = np.linspace(v * 0.011, v * 2.83, n)
+    H = model.frequency_response(f, [name], speed=v).combined[:, 0]
+    g = np.abs(H) ** 2 * temporal_road_psd("C", v, f)
+    if weighting:
+        g = g * weighting_gain(weighting, f) ** 2
+    return math.sqrt(trapezoid(g, f))
+
+
+@pytest.mark.parametrize("variant", ["8dof", "9dof", "9dof-paper"])
+def test_rms_matches_dense_uniform_integral(models, variant):
+    m, v = models[variant], 15.0
+    r = random_road_response(m, "C", v, outputs=["z_ch", "a_z_s", "F_t2"])
+    # the 9dof tramp mode (ζ ≈ 0.0007) is the hard case for the integration grid
+    for name in ("z_ch", "a_z_s", "F_t2"):
+        assert r.rms[name] == pytest.approx(_brute_force(m, v, name), rel=2e-4), name
+    assert r.a_w == pytest.approx(_brute_force(m, v, "a_z_s", "Wk"), rel=2e-4)
+    assert r.a_wf == pytest.approx(_brute_force(m, v, "a_z_s", "Wf"), rel=2e-4)
+    assert r.tire_rms[1] == pytest.approx(r.rms["F_t2"])
+    np.testing.assert_allclose(r.dlc, r.tire_rms / r.static.forces)
+    if variant == "9dof-paper":
+        assert r.static.note
+
+
+def test_psd_on_a_user_grid(models):
+    m, v = models["9dof"], 10.0
+    f = np.linspace(0.05, 40.0, 200_001)  # wider than the band: zero outside it
+    r = random_road_response(m, "C", v, outputs=["z_ch"], f_hz=f)
+    assert np.all(r.psd_of("z_ch")[f < v * 0.011] == 0) and np.all(r.psd_of("z_ch")[f > v * 2.83] == 0)
+    H = m.frequency_response(f, ["z_ch"], speed=v).combined[:, 0]
+    band = (f >= v * 0.011) & (f <= v * 2.83)
+    np.testing.assert_allclose(r.psd_of("z_ch")[band], (np.abs(H) ** 2 * temporal_road_psd("C", v, f))[band], rtol=1e-10)
+    np.testing.assert_allclose(r.road_psd[band], temporal_road_psd("C", v, f[band]), rtol=1e-12)
+    assert math.sqrt(trapezoid(r.seat_psd_wk, f)) == pytest.approx(r.a_w, rel=2e-3)
+
+
+def test_grid_convergence_and_class_scaling(models):
+    m = models["9dof"]
+    a = random_road_response(m, "C", 12.0)
+    b = random_road_response(m, "C", 12.0, n_points=8000)
+    for name in a.outputs:
+        assert a.rms[name] == pytest.approx(b.rms[name], rel=1e-4), name
+    # Gd(n0) is 4x per class: every r.m.s. doubles
+    d = random_road_response(m, "D", 12.0)
+    for name in a.outputs:
+        assert d.rms[name] == pytest.approx(2 * a.rms[name], rel=1e-12)
+    assert d.a_w == pytest.approx(2 * a.a_w, rel=1e-12)
+
+
+def test_tire_force_tail_without_upper_band_limit():
+    # beyond the wheel-hop modes the wheel stands still and F_t = k_t·u, so the road band
+    # above n = 10 cycles/m adds k_t² Gd(n0) n0² / 10 to the variance
+    m = build_model(P, "8dof")
+    v = 15.0
+    finite = random_road_response(m, "C", v, outputs=["F_t1", "a_z_s"], n_max=10.0)
+    inf = random_road_response(m, "C", v, outputs=["F_t1", "a_z_s"], n_max=math.inf)
+    extra = inf.rms["F_t1"] ** 2 - finite.rms["F_t1"] ** 2
+    assert extra == pytest.approx(P.k_t1**2 * ISO8608_GD_N0["C"] * N0**2 / 10.0, rel=0.01)
+    assert inf.a_w == pytest.approx(finite.a_w, rel=1e-4)  # the seat does not feel the short waves
+    # with tire damping the tire force PSD is flat at high frequency: no finite variance
+    damped = build_model(P.updated(c_t1=500.0), "8dof")
+    with pytest.raises(ValueError, match="F_t1.*n_max"):
+        random_road_response(damped, "C", v, outputs=["F_t1"], n_max=math.inf)
+
+
+def test_random_road_response_rejects_bad_input(models):
+    m = models["8dof"]
+    with pytest.raises(ValueError, match="speed"):
+        random_road_response(m, "C", -1.0)
+    with pytest.raises(ValueError, match="road_class"):
+        random_road_response(m, "Q", 10.0)
+    with pytest.raises(ValueError, match="unknown output"):
+        random_road_response(m, "C", 10.0, outputs=["nope"])
+    with pytest.raises(ValueError, match="n_max"):
+        random_road_response(m, "C", 10.0, n_min=1.0, n_max=0.5)
+    with pytest.raises(ValueError, match="n_points"):
+        random_road_response(m, "C", 10.0, n_points=10)
+
+
+# ---------------------------------------------------------------------------
+# frequency domain against long time-domain simulations of random roads
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "variant, changes",
+    [
+        ("8dof", {}),
+        # The default 9dof tramp mode has ζ ≈ 0.0007: a 35 s time constant and a 0.01 Hz
+        # band, so a 1000 s record estimates its share of F_t2 only to about ±5 %.  A little
+        # pivot damping (ζ ≈ 9 %) makes the record long enough; the coupled-beam code is the same.
+        ("9dof", {"c_piv": 4e3}),
+    ],
+)
+def test_frequency_domain_matches_long_simulation(variant, changes):
+    p = P.updated(**changes)
+    m = build_model(p, variant)
+    v, dt, settle = 15.0, 0.004, 20.0
+    t = time_grid(1000.0, dt)  # 15 km of class C road
+    u, _, _ = random_road_inputs(t, "C", v, axle_positions(p), seed=11)
+    r = simulate(m, t, u)
+    fd = random_road_response(m, "C", v, outputs=["z_ch", "a_z_s", "F_t2"])
+    k = int(round(settle / dt))  # drop the start-up transient (the run starts at rest on an uneven road)
+    for name in ("z_ch", "a_z_s", "F_t2"):
+        td = math.sqrt(np.mean(r[name][k:] ** 2))
+        assert td == pytest.approx(fd.rms[name], rel=0.02), name
+    rc = ride_comfort(t, r["a_z_s"], settle_s=settle)
+    assert rc.a_w == pytest.approx(fd.a_w, rel=0.02)
+    # Gaussian stationary response: VDV = a_w (3T)^¼, MSDV = a_wf √T
+    assert rc.vdv == pytest.approx(fd.vdv(rc.duration_s), rel=0.03)
+    assert rc.msdv == pytest.approx(fd.msdv(rc.duration_s), rel=0.03)
+
+
+# ---------------------------------------------------------------------------
+# speed sweeps
+# ---------------------------------------------------------------------------
+
+
+def test_random_sweep_equals_single_speed_response(models):
+    speeds = np.linspace(4.0, 28.0, 13)  # contains 16 m/s
+    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C", route_length_m=5000.0)
+    assert isinstance(sw, SpeedSweep) and sw.kind == "random road"
+    j = int(np.flatnonzero(np.isclose(speeds, 16.0))[0])
+    for variant in ("8dof", "9dof"):
+        r = random_road_response(models[variant], "C", 16.0)
+        res = sw[variant]
+        # two different integration grids (this speed's band vs the whole sweep's)
+        assert res.a_w[j] == pytest.approx(r.a_w, rel=1e-4)
+        assert res.a_wf[j] == pytest.approx(r.a_wf, rel=1e-4)
+        np.testing.assert_allclose(res.dlc[j], r.dlc, rtol=1e-4)
+        assert res.worst_dlc[j] == pytest.approx(r.worst_dlc, rel=1e-4)
+        assert res.imbalance_dynamic_rms[j] == pytest.approx(r.imbalance_dynamic_rms, rel=1e-4)
+        T = 5000.0 / 16.0
+        assert res.vdv[j] == pytest.approx(r.a_w * (3 * T) ** 0.25, rel=1e-4)
+        assert res.msdv[j] == pytest.approx(r.a_wf * math.sqrt(T), rel=1e-4)
+        np.testing.assert_allclose(res.min_total_load[j], r.static.forces - 3 * r.tire_rms, rtol=1e-4)
+        assert res.comfort[j] == r.comfort
+
+
+def test_aw_rises_with_speed_on_a_random_road():
+    # above the wheelbase-filtering plateau (≈ 6-8 m/s for the 8dof) a_w rises monotonically
+    speeds = np.linspace(9.0, 30.0, 22)
+    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C")
+    for variant in sw.variants:
+        assert np.all(np.diff(sw[variant].a_w) > 0), variant
+        assert np.all(np.diff(sw[variant].vdv) > 0)  # a_w grows faster than T^-¼ shrinks
+
+
+def test_sweep_limit_is_consistent_with_its_criteria():
+    speeds = np.linspace(2.0, 30.0, 50)
+    sw = speed_sweep(P, ("8dof",), speeds, "C")
+    res = sw["8dof"]
+    lim = res.limit
+    k = int(np.flatnonzero(speeds == lim.grid_speed)[0])
+    ok = (res.a_w < 0.63) & (res.worst_dlc < 1 / 3)
+    assert np.all(ok[: k + 1]) and not ok[k + 1]
+    assert speeds[k] <= lim.speed <= speeds[k + 1]
+    np.testing.assert_array_equal(res.tires_on_ground, res.worst_dlc < 1 / 3)
+
+
+def test_fifty_speed_sweep_timing():
+    speeds = np.linspace(2.0, 30.0, 50)
+    speed_sweep(P, ("8dof", "9dof"), speeds[:3], "C")  # warm-up (imports, caches)
+    t0 = time.perf_counter()
+    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C")
+    elapsed = time.perf_counter() - t0
+    print(f"\n50-speed random-road sweep, 8dof + 9dof, class C: {1e3 * elapsed:.0f} ms")
+    t0 = time.perf_counter()
+    bw = speed_sweep(P, ("8dof", "9dof"), speeds, Bump(0.05, 0.5, 0.5))
+    print(f"50-speed bump sweep, 8dof + 9dof: {1e3 * (time.perf_counter() - t0):.0f} ms")
+    for s in (sw, bw):
+        for variant in s.variants:
+            res = s[variant]
+            for arr in (res.a_w, res.vdv, res.msdv, res.dlc, res.min_total_load):
+                assert np.all(np.isfinite(arr))
+            assert res.a_w.shape == (50,) and res.dlc.shape == (50, 3)
+
+
+def _td_bump(p, variant, bump, v, record, dt=0.004, lead=1.0):
+    m = build_model(p, variant)
+    t = time_grid(record, dt)
+    r = simulate(m, t, bump_inputs(t, bump, v, axle_positions(p), start_time=lead))
+    return t, r
+
+
+@pytest.mark.parametrize("variant", ["8dof", "9dof"])
+@pytest.mark.parametrize("v", [4.0, 20.0])
+def test_bump_sweep_matches_time_domain(variant, v):
+    bump = Bump(0.05, 0.5, 0.5)
+    zero = speed_sweep(P, (variant,), [v], bump)[variant]
+    causal = speed_sweep(P, (variant,), [v], bump, weighting_phase="causal")[variant]
+    record = zero.record_s[0]
+    assert record == pytest.approx(1.0 + (bump.length + P.s_3) / v + 5.0)
+    t, r = _td_bump(P, variant, bump, v, record)
+    rc = ride_comfort(t, r["a_z_s"])  # causal digital Wk/Wf filters from rest
+    # a_w and MSDV are weighted energies, the same for |W| and W (Parseval): only the
+    # digital filter's ≤ 1 % tolerance and the Wf tail after the record separate them.
+    for res in (zero, causal):
+        assert res.a_w[0] == pytest.approx(rc.a_w, rel=0.01)
+        assert res.msdv[0] == pytest.approx(rc.msdv, rel=0.01)
+    # VDV (fourth power) depends on the phase: causal matches, zero-phase reshapes the peaks
+    assert causal.vdv[0] == pytest.approx(rc.vdv, rel=0.01)
+    assert zero.vdv[0] == pytest.approx(rc.vdv, rel=0.08)
+    # tire loads over the record
+    S = zero.static.forces
+    F = r.outputs(["F_t1", "F_t2", "F_t3"])
+    np.testing.assert_allclose(zero.dlc[0], np.sqrt(np.mean(F**2, axis=0)) / S, rtol=0.01)
+    np.testing.assert_allclose(zero.min_total_load[0], S + F.min(axis=0), atol=0.02 * S.min())
+
+
+def test_bump_sweep_is_free_of_wraparound():
+    # The 9dof tramp mode rings for minutes.  Alone, 10 m/s gets a short FFT period; in a sweep
+    # down to 2 m/s a much longer one.  Without the exponential window the ringing would wrap
+    # differently onto the start of the two records.
+    bump = Bump(0.05, 0.5, 0.5)
+    alone = speed_sweep(P, ("9dof",), [10.0], bump)["9dof"]
+    swept = speed_sweep(P, ("9dof",), [2.0, 6.0, 10.0], bump)["9dof"]
+    for field in ("a_w", "vdv", "msdv", "worst_dlc", "imbalance_dynamic_rms"):
+        assert getattr(swept, field)[2] == pytest.approx(getattr(alone, field)[0], rel=1e-4), field
+    np.testing.assert_allclose(swept.min_total_load[2], alone.min_total_load[0], rtol=1e-4)
+
+
+def test_bump_liftoff_in_sweep_matches_simulation():
+    bump = Bump(0.03, 0.4, 0.4)
+    sw = speed_sweep(P, ("8dof",), [3.0, 15.0], bump)["8dof"]
+    for j, v in enumerate((3.0, 15.0)):
+        t, r = _td_bump(P, "8dof", bump, v, sw.record_s[j])
+        total_min = sw.static.forces + r.outputs(["F_t1", "F_t2", "F_t3"]).min(axis=0)
+        assert sw.tires_on_ground[j] == bool(np.all(total_min > 0))
+    assert sw.tires_on_ground[0] and not sw.tires_on_ground[1]
+
+
+def test_sweep_other_variants_and_bad_input():
+    sw = speed_sweep(P, ("9dof-paper",), [5.0, 10.0], "B")
+    assert sw["9dof-paper"].static.note
+    sb = speed_sweep(P.updated(m_Ls=100.0), ("10dof",), [5.0, 10.0], Bump())
+    assert np.all(np.isfinite(sb["10dof"].a_w))
+    with pytest.raises(ValueError, match="speeds"):
+        speed_sweep(P, ("8dof",), [10.0, 5.0])
+    with pytest.raises(ValueError, match="speeds"):
+        speed_sweep(P, ("8dof",), [0.0, 5.0])
+    with pytest.raises(ValueError, match="road"):
+        speed_sweep(P, ("8dof",), [5.0], 3.0)
+    with pytest.raises(ValueError, match="road_class"):
+        speed_sweep(P, ("8dof",), [5.0], "X")
+    with pytest.raises(ValueError, match="variant"):
+        speed_sweep(P, ("11dof",), [5.0])
+    with pytest.raises(ValueError, match="weighting_phase"):
+        speed_sweep(P, ("8dof",), [5.0], Bump(), weighting_phase="linear")
+    with pytest.raises(ValueError, match="route_length_m"):
+        speed_sweep(P, ("8dof",), [5.0], "C", route_length_m=0.0)
+    with pytest.raises(ValueError, match="variant"):
+        sw["8dof"]
+
+
+# ---------------------------------------------------------------------------
+# highest-speed logic on synthetic data
+# ---------------------------------------------------------------------------
+
+
+def test_max_safe_speed_synthetic():
+    v = np.arange(1.0, 11.0)  # 1..10 m/s
+    ones = np.ones_like(v)
+    # comfort: a_w = 0.1 v crosses 0.63 at 6.3 m/s
+    lim = max_safe_speed(v, 0.1 * v, ones, 0.63)
+    assert lim.speed == pytest.approx(6.3) and lim.grid_speed == 6.0 and lim.limited_by == "comfort"
+    # tires: margin 1 − v/7.5 crosses 0 at 7.5 m/s
+    lim = max_safe_speed(v, 0.01 * v, 1 - v / 7.5, 0.63)
+    assert lim.speed == pytest.approx(7.5) and lim.grid_speed == 7.0 and lim.limited_by == "tire lift-off"
+    # both fail between 6 and 7 m/s; the earlier crossing (comfort, 6.3) binds
+    lim = max_safe_speed(v, 0.1 * v, 1 - v / 6.5, 0.63)
+    assert lim.speed == pytest.approx(6.3) and lim.limited_by == "comfort"
+    # the same crossing: both named
+    lim = max_safe_speed(v, 0.1 * v, 1 - v / 6.3, 0.63)
+    assert lim.speed == pytest.approx(6.3) and lim.limited_by == "comfort and tire lift-off"
+    # a resonance: fails at 4 m/s, acceptable again above; the limit is the first crossing
+    aw = np.where(v == 4.0, 0.8, 0.3)
+    lim = max_safe_speed(v, aw, ones, 0.63)
+    assert lim.grid_speed == 3.0 and lim.speed == pytest.approx(3.0 + 0.33 / 0.5)
+    # everything acceptable / nothing acceptable
+    lim = max_safe_speed(v, 0.01 * v, ones)
+    assert lim.speed == 10.0 and lim.limited_by == "none within the sweep"
+    lim = max_safe_speed(v, 0.7 + 0 * v, ones)
+    assert lim.speed is None and lim.grid_speed is None and lim.limited_by == "comfort"
+    with pytest.raises(ValueError, match="a_w"):
+        max_safe_speed(v, -ones, ones)
+    with pytest.raises(ValueError, match="comfort_threshold"):
+        max_safe_speed(v, ones, ones, 0.0)
