@@ -16,6 +16,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.state import SessionState, create_state  # noqa: E402
+from dashboard.views.comfort import ComfortView  # noqa: E402
 from dashboard.views.equations import EquationsView  # noqa: E402
 from dashboard.views.export import ExportView  # noqa: E402
 from dashboard.views.frequency import FrequencyView  # noqa: E402
@@ -34,6 +35,8 @@ ABOUT = (
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
+    COMFORT_TAB = 2  # index of "Ride comfort & loads" in the tabs
+
     def __init__(self, state: SessionState | None = None):
         self.state = state if state is not None else create_state()
         s = self.state
@@ -45,18 +48,26 @@ class App:
         self.modes = ModesView(state=s)
         self.equations = EquationsView(state=s)
         self.export = ExportView(state=s)
+        self.comfort = ComfortView(state=s)
         self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
         s.param.watch(self._show_error, "error")
         self.tabs = pn.Tabs(
             ("Time response", self.time_response),
             ("Tire loads", self.tire_loads),
             ("Frequency response", self.frequency),
+            ("Ride comfort & loads", self.comfort),
             ("Modes", self.modes),
             ("Equations", self.equations),
             ("Export / files", self.export),
             dynamic=False,
             sizing_mode="stretch_width",
         )
+
+        self.tabs.param.watch(self._tab_changed, "active")
+
+    def _tab_changed(self, event):
+        # the comfort analysis runs only while its tab is on screen
+        self.comfort.active = event.new == self.COMFORT_TAB
 
     def _show_error(self, event):
         self.error.object = f"**Input rejected** (the plots keep the last valid result): {event.new}" if event.new else ""

@@ -29,7 +29,10 @@ from model import (
     simulate,
     time_grid,
 )
+from model.comfort import apply_weighting, ride_comfort
+from model.loads import static_axle_loads, tire_load_report
 from model.road import RoadCSV, load_road_csv
+from model.stochastic import speed_sweep
 
 __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES"]
 
@@ -102,6 +105,10 @@ class SessionState(param.Parameterized):
 
     schematic_variant = param.Selector(default="B", objects=["A", "B"], doc="which compared variant the schematic draws")
     selected_mode = param.Parameter(default=None, doc="(variant, mode index) animated in the schematic, or None for the time response")
+
+    comfort_threshold = param.Selector(default=0.63, objects=[0.315, 0.63, 1.0, 1.6, 2.5],
+                                       doc="seat a_w limit for the highest acceptable speed [m/s²] (ISO 2631-1 Annex C class edges)")
+    exposure_hours = param.Number(8.0, bounds=(0.1, 24.0), doc="daily exposure for A(8) and the dose extrapolation [h]")
 
     error = param.String(default="", doc="message of the last rejected input ('' when all is valid)")
     result = param.Parameter(default=None, doc="last valid Result")
@@ -241,6 +248,40 @@ class SessionState(param.Parameterized):
                 raise ArithmeticError(f"{name}: the response is not finite for these parameters")
         return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed),
                       label, profile, float(self.start_time))
+
+
+    # -- comfort and loads (computed on demand: they are not needed for every slider move) --
+    def comfort(self) -> dict:
+        """Per variant: ISO 2631 seat metrics, the Wk-weighted seat trace and the tire-load report."""
+        result = self.result
+        key = ("comfort", self.exposure_hours)
+        if key not in result.extras:
+            out = {}
+            for name, vr in result.variants.items():
+                a = vr.simulation["a_z_s"]
+                static = static_axle_loads(vr.model)
+                out[name] = {
+                    "ride": ride_comfort(result.t, a, exposure_hours=self.exposure_hours),
+                    "a_wk": apply_weighting("Wk", a, 1.0 / float(result.t[1] - result.t[0])),
+                    "static": static,
+                    "tires": tire_load_report(vr.simulation, static),
+                }
+            result.extras[key] = out
+        return result.extras[key]
+
+    def sweep(self):
+        """Speed sweep of both variants on the current road (the bump, or the ISO class otherwise)."""
+        result = self.result
+        road = Bump(self.bump_height, self.ramp_length, self.plateau_length) if self.road == "bump" else self.road_class
+        key = ("sweep", self.comfort_threshold, str(road))
+        if key not in result.extras:
+            result.extras[key] = speed_sweep(TruckParameters(**result.parameters), variants=tuple(result.variants),
+                                             speeds=SWEEP_SPEEDS, road=road, comfort_threshold=self.comfort_threshold)
+        return result.extras[key]
+
+
+#: Speeds of the comfort sweep (m/s).
+SWEEP_SPEEDS = np.linspace(1.0, 30.0, 50)
 
 
 def create_state(**params) -> SessionState:

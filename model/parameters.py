@@ -270,6 +270,14 @@ PRESETS: dict[str, dict[str, Any]] = {
             "Masses split from the gross weight; stiffnesses chosen for 1.3-8.4 Hz 8-DOF modes. Not measured data."
         ),
     },
+    "T810 loaded, pivot friction (estimate)": {
+        "values": {**_DEFAULTS, "c_piv": 4e3},
+        "source": (
+            "As T810 loaded, with 4 kN·m·s/rad of rotational damping at the bogie pivot (bushing and leaf friction, "
+            "linearized). Without it the walking beam's walk mode (wheels 2 and 3 in anti-phase, about 7 Hz) has almost "
+            "no damping (ζ ≈ 0.07 %), since the leaf-spring dampers hardly work in that mode. Not measured data."
+        ),
+    },
     "T810 empty (estimate)": {
         "values": {
             **_DEFAULTS,

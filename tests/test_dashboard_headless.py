@@ -225,3 +225,36 @@ def test_beam_length_control_moves_both_rear_axles(app):
     assert app.state.values["s_2"] == pytest.approx(centre - 0.8)
     assert app.state.values["s_3"] == pytest.approx(centre + 0.8)
     assert app.state.result.parameters["s_3"] == pytest.approx(centre + 0.8)
+
+
+def test_comfort_view_matches_model(app):
+    """The comfort tab shows the model's ISO 2631 figures, weighted trace, total tire forces and sweep."""
+    from model import apply_weighting, ride_comfort, speed_sweep, static_axle_loads
+    from dashboard.state import SWEEP_SPEEDS
+
+    app.tabs.active = app.COMFORT_TAB
+    view = app.comfort
+    t, r = direct("9dof")
+    ride = ride_comfort(t, r["a_z_s"])
+    assert f"{ride.a_w:.3f}" in view.metrics.object and ride.comfort in view.metrics.object
+    assert_trace_matches(view.sources[("B", "a_wk")], t, apply_weighting("Wk", r["a_z_s"], 500.0))
+    static = static_axle_loads(build_model(TruckParameters(), "9dof")).forces
+    assert_trace_matches(view.sources[("B", "F2")], t, (static[1] + r["F_t2"]) / 1e3)
+    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0))
+    np.testing.assert_allclose(view.sweep_sources["B"].data["aw"], sweep["9dof"].a_w, rtol=1e-9)
+    np.testing.assert_allclose(view.sweep_sources["A"].data["dlc"], sweep["8dof"].worst_dlc, rtol=1e-9)
+    assert sweep["9dof"].limit.message in view.sweep_text.object
+
+
+def test_comfort_view_is_lazy_and_follows_road_class(app):
+    """Hidden, the comfort tab computes nothing; shown on an ISO road, it sweeps that class."""
+    from model import speed_sweep
+    from dashboard.state import SWEEP_SPEEDS
+
+    app.state.road = "ISO 8608 random"
+    assert not any(k[0] == "sweep" for k in app.state.result.extras)
+    app.state.road_class = "D"
+    app.tabs.active = app.COMFORT_TAB
+    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road="D")
+    np.testing.assert_allclose(app.comfort.sweep_sources["A"].data["aw"], sweep["8dof"].a_w, rtol=1e-9)
+    assert "class D" in app.comfort.sweep_text.object

@@ -1,0 +1,171 @@
+"""Ride comfort & loads: ISO 2631 seat metrics, weighted seat trace, total tire forces, speed sweep."""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+import panel as pn
+import param
+from bokeh.models import BoxAnnotation, ColumnDataSource, Label, Legend, LegendItem, Range1d, Span
+
+from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
+
+from ..state import SWEEP_SPEEDS, SessionState, decimate_minmax
+from .style import DASH, WIDTH, colour_of, make_figure
+
+SLOT_COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
+BAND_COLOURS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
+
+
+class ComfortView(pn.viewable.Viewer):
+    """Computed only while its tab is shown (``active``): a slider move elsewhere stays fast."""
+
+    state = param.ClassSelector(class_=SessionState)
+    active = param.Boolean(default=False, doc="the tab is on screen")
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self._stale = True
+        self.metrics = pn.pane.HTML("", sizing_mode="stretch_width")
+        self.x_range = Range1d(0, self.state.duration)
+        self.weighted = make_figure("Seat acceleration, Wk-weighted (ISO 2631-1)", "a_w(t) [m/s²]", x_range=self.x_range, height=230)
+        self.tires = make_figure("Total tire force = static + dynamic (lift-off at F ≤ 0)", "F [kN]", x_range=self.x_range, height=260)
+        self.tires.add_layout(Span(location=0, dimension="width", line_color="black", line_width=2, line_dash="dotted"))
+        self.tires.add_layout(Label(x=5, y=0, x_units="screen", text="lift-off", text_font_size="9pt", y_offset=3))
+        self.sources: dict[tuple[str, str], ColumnDataSource] = {}
+        w_items, t_items = [], []
+        for slot in ("A", "B"):
+            src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+            self.sources[(slot, "a_wk")] = src
+            r = self.weighted.line("x", "y", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=WIDTH[slot] - 0.8, name=f"{slot} Wk seat")
+            w_items.append(LegendItem(label=slot, renderers=[r]))
+            for axle in (1, 2, 3):
+                src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+                self.sources[(slot, f"F{axle}")] = src
+                r = self.tires.line("x", "y", source=src, color=colour_of(f"F_t{axle}"), line_dash=DASH[slot], line_width=WIDTH[slot] - 0.6,
+                                    name=f"{slot} total F_t{axle}")
+                t_items.append(LegendItem(label=f"{slot} axle {axle}", renderers=[r]))
+        self.weighted.add_layout(Legend(items=w_items, location="top_right", label_text_font_size="8pt"))
+        self.tires.add_layout(Legend(items=t_items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
+
+        self.sweep_aw = make_figure("Speed sweep: seat a_w (bands = ISO 2631-1 Annex C comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
+                                    height=300, y_range=Range1d(0, 2.0))
+        for band, colour in zip(COMFORT_BANDS, BAND_COLOURS):
+            top = band.upper if np.isfinite(band.upper) else 100.0
+            self.sweep_aw.add_layout(BoxAnnotation(bottom=band.lower, top=top, fill_color=colour, fill_alpha=0.9, level="underlay"))
+            self.sweep_aw.add_layout(Label(x=4, y=band.lower, x_units="screen", text=band.label, text_font_size="8pt", text_color="#555"))
+        self.threshold_span = Span(location=self.state.comfort_threshold, dimension="width", line_color="black", line_dash="dashed")
+        self.sweep_aw.add_layout(self.threshold_span)
+        self.sweep_dlc = make_figure("Speed sweep: worst dynamic load coefficient (r.m.s. dynamic / static)", "DLC", x_label="v [m/s]",
+                                     height=260, x_range=self.sweep_aw.x_range)
+        self.sweep_dlc.add_layout(Span(location=1 / 3, dimension="width", line_color="black", line_dash="dotted"))
+        self.sweep_dlc.add_layout(Label(x=4, y=1 / 3, x_units="screen", text="DLC = 1/3: 3σ reaches lift-off", text_font_size="8pt"))
+        self.sweep_sources = {}
+        a_items = []
+        for slot in ("A", "B"):
+            src = ColumnDataSource(dict(x=np.zeros(0), aw=np.zeros(0), dlc=np.zeros(0)))
+            self.sweep_sources[slot] = src
+            r = self.sweep_aw.line("x", "aw", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} a_w")
+            self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} DLC")
+            a_items.append(LegendItem(label=slot, renderers=[r]))
+        self.sweep_legend = Legend(items=a_items, location="top_left", label_text_font_size="9pt")
+        self.sweep_aw.add_layout(self.sweep_legend)
+        self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
+        self.controls = pn.Row(
+            pn.widgets.Select.from_param(self.state.param.comfort_threshold, name="comfort limit a_w [m/s²]", width=220),
+            pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, name="daily exposure [h]", width=160),
+        )
+        self.state.param.watch(self._invalidate, ["result", "comfort_threshold", "exposure_hours"])
+        self.param.watch(self._invalidate, ["active"])
+
+    def _invalidate(self, *_):
+        self._stale = True
+        if self.active:
+            self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute (through the model) and redraw, if anything changed."""
+        result = self.state.result
+        if result is None or not self._stale:
+            return
+        self._stale = False
+        try:
+            comfort = self.state.comfort()
+        except ValueError as err:
+            self.state.error = f"Comfort analysis: {err}"
+            return
+        slots = {"A": result.a, "B": result.b}
+        with pn.io.hold():
+            rows = []
+            for slot, vr in slots.items():
+                c = comfort[vr.variant]
+                ride, tires = c["ride"], c["tires"]
+                x, y = decimate_minmax(result.t, c["a_wk"])
+                self.sources[(slot, "a_wk")].data = dict(x=x, y=y)
+                sim = vr.simulation
+                for axle in (1, 2, 3):
+                    total = (c["static"].forces[axle - 1] + sim[f"F_t{axle}"]) / 1e3
+                    x, y = decimate_minmax(result.t, total)
+                    self.sources[(slot, f"F{axle}")].data = dict(x=x, y=y)
+                dlc = ", ".join(f"{d:.2f}" for d in tires.dlc)
+                rows.append(
+                    f"<tr><th>{slot}: {html.escape(vr.variant)}</th><td>{ride.a_w:.3f}</td><td>{html.escape(ride.comfort)}</td>"
+                    f"<td>{ride.vdv:.2f}</td><td>{ride.msdv:.3f}</td><td>{ride.crest_factor:.1f}</td>"
+                    f"<td>{ride.a8:.3f} ({html.escape(ride.a8_status)})</td><td>{ride.motion_sickness_incidence_pct:.1f} %</td>"
+                    f"<td>{dlc}</td><td>{tires.imbalance_dynamic_rms:.3f}</td>"
+                    f"<td>{'yes' if tires.valid else '<b>NO</b>'}</td></tr>"
+                )
+            notes = "".join(
+                f"<li><b>{html.escape(vr.variant)}</b>: {html.escape(comfort[vr.variant]['tires'].message)}"
+                + (f" {html.escape(comfort[vr.variant]['static'].note)}" if comfort[vr.variant]["static"].note else "") + "</li>"
+                for vr in result.variants.values()
+            )
+            self.metrics.object = (
+                "<table class='comfort' style='font-size:10pt'><tr><th></th><th>a_w [m/s²]</th><th>ISO 2631 class</th>"
+                "<th>VDV [m/s^1.75]</th><th>MSDV [m/s^1.5]</th><th>crest</th>"
+                f"<th>A({self.state.exposure_hours:g} h → 8 h) [m/s²]</th><th>motion sickness</th><th>DLC axles 1-3</th>"
+                "<th>imbalance 2-3</th><th>tires on ground</th></tr>" + "".join(rows) + "</table>"
+                f"<ul style='font-size:9pt'>{notes}</ul><p style='font-size:9pt'>This run: seat vertical acceleration, "
+                f"Wk (a_w, VDV), Wf (MSDV, motion-sickness incidence for a mixed adult population, K_m = 1/3). EU 2002/44/EC "
+                f"whole-body A(8): action {EU_A8_ACTION} m/s², limit {EU_A8_LIMIT} m/s². Imbalance: r.m.s. (F_t2 − F_t3) "
+                "over the mean static rear-axle load.</p>"
+            )
+            self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+        # the sweep (~0.1-0.3 s) follows on the next tick, so the run's own figures show at once
+        self.sweep_text.object = "Speed sweep: computing..."
+        pn.state.execute(self._refresh_sweep, schedule=True)
+
+    def _refresh_sweep(self) -> None:
+        result = self.state.result
+        if result is None:
+            return
+        try:
+            sweep = self.state.sweep()
+        except ValueError as err:
+            self.state.error = f"Speed sweep: {err}"
+            return
+        slots = {"A": result.a, "B": result.b}
+        with pn.io.hold():
+            road = "the bump" if self.state.road == "bump" else f"ISO 8608 class {self.state.road_class} (r.m.s. from the road PSD)"
+            lines = []
+            top = 0.0
+            for slot, vr in slots.items():
+                vs = sweep[vr.variant]
+                self.sweep_sources[slot].data = dict(x=vs.speeds, aw=vs.a_w, dlc=vs.worst_dlc)
+                self.sweep_legend.items[0 if slot == "A" else 1].label = {"value": f"{slot}: {vr.variant}"}
+                top = max(top, float(np.nanmax(vs.a_w)))
+                lines.append(f"- **{slot}: {vr.variant}**: {vs.limit.message}")
+            self.sweep_aw.y_range.update(start=0.0, end=max(1.0, min(3.0, 1.1 * top)))
+            self.threshold_span.location = self.state.comfort_threshold
+            self.sweep_text.object = (
+                f"Speed sweep on {road}, {SWEEP_SPEEDS.size} speeds {SWEEP_SPEEDS[0]:g}-{SWEEP_SPEEDS[-1]:g} m/s, through the frequency domain. "
+                f"Acceptable = seat a_w below {self.state.comfort_threshold} m/s² and every tire on the ground"
+                " (random road: static − 3σ > 0).\n" + "\n".join(lines)
+            )
+
+    def __panel__(self):
+        return pn.Column(self.controls, self.metrics, pn.GridBox(self.weighted, self.tires, ncols=2, sizing_mode="stretch_width"),
+                         self.sweep_text, pn.GridBox(self.sweep_aw, self.sweep_dlc, ncols=2, sizing_mode="stretch_width"),
+                         sizing_mode="stretch_width")
+
