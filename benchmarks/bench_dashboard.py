@@ -1,8 +1,10 @@
 """Server-side latency of one slider change, headless, through the same callback the browser triggers.
 
 One change re-solves both compared variants (time response, frequency response,
-modes) and updates every view's data sources.  Each view is rendered into a
-Bokeh document first, so the updates pay the real model-change cost.
+modes) and updates the views on screen (the schematic and the open tab; a
+hidden tab redraws when it is opened: that cost is printed per tab too).  The
+app is rendered into a Bokeh document first, so the updates pay the real
+model-change cost.
 
     python benchmarks/bench_dashboard.py
 """
@@ -42,10 +44,23 @@ def main(repeats: int = 40) -> None:
         solve.append(app.state.result.compute_ms)
         assert app.state.error == "" and app.state.result.parameters["k_Ls"] == value
     med = statistics.median(times)
-    print(f"slider change -> both variants solved + all views updated: median {med:.1f} ms "
+    print(f"slider change -> both variants solved + visible views updated: median {med:.1f} ms "
           f"(p90 {sorted(times)[int(0.9 * len(times))]:.1f} ms, n={repeats}); goal <= {GOAL_MS:.0f} ms "
           f"-> {'OK' if med <= GOAL_MS else 'MISSED'}")
     print(f"  of which model solve (2 variants, {app.state.result.t.size:,} samples each): median {statistics.median(solve):.1f} ms")
+    # opening a tab after a change: its redraw (the comfort tab includes its speed sweep)
+    for index, view in enumerate(app.tab_views):
+        if view is None or index == 0:
+            continue
+        samples = []
+        for i in range(5):
+            app.tabs.active = 0
+            slider.value = 6e5 + index * 1e3 + i
+            t0 = time.perf_counter()
+            app.tabs.active = index
+            samples.append(1e3 * (time.perf_counter() - t0))
+        print(f"  opening tab {type(view).__name__:<18} after a change: median {statistics.median(samples):6.1f} ms")
+    app.tabs.active = 0
 
 
 if __name__ == "__main__":

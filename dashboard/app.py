@@ -16,6 +16,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.state import SessionState, create_state  # noqa: E402
+from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
 from dashboard.views.equations import EquationsView  # noqa: E402
 from dashboard.views.export import ExportView  # noqa: E402
@@ -35,23 +36,21 @@ ABOUT = (
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
-    COMFORT_TAB = 2  # index of "Ride comfort & loads" in the tabs
 
     def __init__(self, state: SessionState | None = None):
         self.state = state if state is not None else create_state()
         s = self.state
         self.controls = Controls(state=s)
         self.schematic = SchematicView(s)
-        self.time_response = TimeResponseView(state=s)
-        self.tire_loads = TireLoadsView(state=s)
-        self.frequency = FrequencyView(state=s)
-        self.modes = ModesView(state=s)
-        self.equations = EquationsView(state=s)
+        # only the first tab is on screen at start; the others draw when first shown
+        self.time_response = TimeResponseView(state=s, active=True)
+        self.tire_loads = TireLoadsView(state=s, active=False)
+        self.comfort = ComfortView(state=s, active=False)
+        self.frequency = FrequencyView(state=s, active=False)
+        self.modes = ModesView(state=s, active=False)
+        self.equations = EquationsView(state=s, active=False)
         self.export = ExportView(state=s)
-        self.comfort = ComfortView(state=s)
-        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
-        s.param.watch(self._show_error, "error")
-        self.tabs = pn.Tabs(
+        pages = (
             ("Time response", self.time_response),
             ("Tire loads", self.tire_loads),
             ("Frequency response", self.frequency),
@@ -59,6 +58,13 @@ class App:
             ("Modes", self.modes),
             ("Equations", self.equations),
             ("Export / files", self.export),
+        )
+        self.tab_views = tuple(view if isinstance(view, TabView) else None for _, view in pages)
+        self.COMFORT_TAB = self.tab_views.index(self.comfort)
+        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
+        s.param.watch(self._show_error, "error")
+        self.tabs = pn.Tabs(
+            *pages,
             dynamic=False,
             sizing_mode="stretch_width",
         )
@@ -66,8 +72,10 @@ class App:
         self.tabs.param.watch(self._tab_changed, "active")
 
     def _tab_changed(self, event):
-        # the comfort analysis runs only while its tab is on screen
-        self.comfort.active = event.new == self.COMFORT_TAB
+        # a tab's view redraws only while it is on screen
+        for index, view in enumerate(self.tab_views):
+            if view is not None:
+                view.active = index == event.new
 
     def _show_error(self, event):
         self.error.object = f"**Input rejected** (the plots keep the last valid result): {event.new}" if event.new else ""

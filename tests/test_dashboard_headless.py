@@ -33,6 +33,12 @@ def direct(variant: str, duration=25.0, dt=0.002, speed=5.0, **changes):
     return t, simulate(build_model(p, variant), t, u)
 
 
+def show(app, view):
+    """Bring a view's tab on screen, as a click on its tab does."""
+    app.tabs.active = app.tab_views.index(view)
+    return view
+
+
 def assert_trace_matches(source, t, y):
     """Every plotted point is a sample of the direct trace at its time."""
     x_plot = np.asarray(source.data["x"], dtype=float)
@@ -89,13 +95,13 @@ def test_variant_switching(app):
     t, r = direct("9dof-paper")
     assert_trace_matches(app.time_response.sources[("B", "z_ch")], t, r["z_ch"])
     assert app.state.result.b.variant == "9dof-paper"
-    rows = app.modes.table.value
+    rows = show(app, app.modes).table.value
     assert "rigid body" in set(rows[rows.variant == "9dof-paper"]["kind"])
 
 
 def test_frequency_view_matches_model(app):
     """The magnitude curve is |H| of the model's combined response at the current speed, in dB."""
-    view = app.frequency
+    view = show(app, app.frequency)
     view.output = "a_z_s"
     m = build_model(TruckParameters(), "9dof")
     fr = m.frequency_response(FREQUENCIES_HZ, ["a_z_s"], speed=5.0)
@@ -110,7 +116,7 @@ def test_frequency_view_matches_model(app):
 
 def test_modes_table_matches_model(app):
     """The mode table lists exactly the model's oscillatory frequencies for both variants."""
-    rows = app.modes.table.value
+    rows = show(app, app.modes).table.value
     for variant in ("8dof", "9dof"):
         md = build_model(TruckParameters(), variant).modes()
         f = rows[(rows.variant == variant) & (rows.kind == "oscillatory")]["f [Hz]"].to_numpy()
@@ -119,7 +125,7 @@ def test_modes_table_matches_model(app):
 
 def test_mode_selection_drives_schematic_state(app):
     """Selecting an oscillatory row selects that mode and variant for the schematic."""
-    rows = app.modes.table.value
+    rows = show(app, app.modes).table.value
     i = int(np.flatnonzero((rows.variant == "9dof") & (rows.kind == "oscillatory"))[0])
     app.modes.table.selection = [i]
     assert app.state.selected_mode == ("9dof", 0)
@@ -163,6 +169,7 @@ def test_10dof_needs_beam_mass_message(app):
 def test_no_nan_reaches_any_source(app):
     """Every data source behind every plot is finite."""
     app.state.quantity = "velocity"
+    show(app, app.tire_loads)
     for view in (app.time_response, app.tire_loads):
         for src in view.sources.values():
             for col in src.data.values():
@@ -171,6 +178,7 @@ def test_no_nan_reaches_any_source(app):
 
 def test_tire_view_and_static_loads(app):
     """The tire-force traces are the model's F_t1..3; the walking beam shares its static load equally."""
+    show(app, app.tire_loads)
     t, r = direct("9dof")
     for axle in (1, 2, 3):
         assert_trace_matches(app.tire_loads.sources[("B", f"F_t{axle}")], t, r[f"F_t{axle}"])
@@ -258,3 +266,14 @@ def test_comfort_view_is_lazy_and_follows_road_class(app):
     sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road="D")
     np.testing.assert_allclose(app.comfort.sweep_sources["A"].data["aw"], sweep["8dof"].a_w, rtol=1e-9)
     assert "class D" in app.comfort.sweep_text.object
+
+
+def test_hidden_tabs_redraw_when_shown(app):
+    """A hidden view is not redrawn on a slider move, and shows the new result when its tab opens."""
+    before = np.array(app.tire_loads.sources[("B", "F_t2")].data["y"])
+    app.controls.widgets["k_Ls"].value = 8e5
+    np.testing.assert_array_equal(app.tire_loads.sources[("B", "F_t2")].data["y"], before)
+    show(app, app.tire_loads)
+    t, r = direct("9dof", k_Ls=8e5)
+    assert_trace_matches(app.tire_loads.sources[("B", "F_t2")], t, r["F_t2"])
+    assert not app.frequency.active and app.tire_loads.active

@@ -6,27 +6,23 @@ import html
 
 import numpy as np
 import panel as pn
-import param
 from bokeh.models import BoxAnnotation, ColumnDataSource, Label, Legend, LegendItem, Range1d, Span
 
 from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 
-from ..state import SWEEP_SPEEDS, SessionState, decimate_minmax
+from ..state import SWEEP_SPEEDS, decimate_minmax
+from .base import TabView
 from .style import DASH, WIDTH, colour_of, make_figure
 
 SLOT_COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
 BAND_COLOURS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
 
 
-class ComfortView(pn.viewable.Viewer):
-    """Computed only while its tab is shown (``active``): a slider move elsewhere stays fast."""
-
-    state = param.ClassSelector(class_=SessionState)
-    active = param.Boolean(default=False, doc="the tab is on screen")
+class ComfortView(TabView):
+    """Computed only while its tab is shown: a slider move elsewhere stays fast."""
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._stale = True
         self.metrics = pn.pane.HTML("", sizing_mode="stretch_width")
         self.x_range = Range1d(0, self.state.duration)
         self.weighted = make_figure("Seat acceleration, Wk-weighted (ISO 2631-1)", "a_w(t) [m/s²]", x_range=self.x_range, height=230)
@@ -76,20 +72,14 @@ class ComfortView(pn.viewable.Viewer):
             pn.widgets.Select.from_param(self.state.param.comfort_threshold, name="comfort limit a_w [m/s²]", width=220),
             pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, name="daily exposure [h]", width=160),
         )
-        self.state.param.watch(self._invalidate, ["result", "comfort_threshold", "exposure_hours"])
-        self.param.watch(self._invalidate, ["active"])
+        self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours"])
+        self.schedule()
 
-    def _invalidate(self, *_):
-        self._stale = True
-        if self.active:
-            self.refresh()
-
-    def refresh(self) -> None:
-        """Recompute (through the model) and redraw, if anything changed."""
+    def _update(self, *_) -> None:
+        """Recompute (through the model) and redraw."""
         result = self.state.result
-        if result is None or not self._stale:
+        if result is None:
             return
-        self._stale = False
         try:
             comfort = self.state.comfort()
         except ValueError as err:

@@ -8,7 +8,7 @@ import numpy as np
 import panel as pn
 import param
 
-from ..state import SessionState
+from .base import TabView
 
 NOTES = """
 **Equations of motion** &nbsp; M q̈ + C q̇ + K q = K_u u + C_u u̇, with u the road heights under axles 1..3.
@@ -43,19 +43,18 @@ def matrix_html(name: str, A: np.ndarray, rows, cols) -> str:
             f"<tr><th></th>{head}</tr>{''.join(body)}</table>")
 
 
-class EquationsView(pn.viewable.Viewer):
+class EquationsView(TabView):
     """M, C, K, K_u, C_u of the chosen variant as tables."""
 
-    state = param.ClassSelector(class_=SessionState)
     which = param.Selector(default="B", objects=["A", "B"], doc="variant shown")
 
     def __init__(self, **params):
         super().__init__(**params)
         self.pane = pn.pane.HTML("", sizing_mode="stretch_width")
         self.toggle = pn.widgets.RadioButtonGroup.from_param(self.param.which)
-        self.state.param.watch(self._update, ["result"])
-        self.param.watch(self._update, ["which"])
-        self._update()
+        self.state.param.watch(self.schedule, ["result"])
+        self.param.watch(self.schedule, ["which"])
+        self.schedule()
 
     def _update(self, *_):
         result = self.state.result

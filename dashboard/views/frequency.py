@@ -7,7 +7,8 @@ import panel as pn
 import param
 from bokeh.models import ColumnDataSource, Legend, LegendItem
 
-from ..state import FREQUENCIES_HZ, FREQUENCY_OUTPUTS, SessionState
+from .base import TabView
+from ..state import FREQUENCIES_HZ, FREQUENCY_OUTPUTS
 from .style import DASH, WIDTH, make_figure
 
 OUTPUT_LABELS = {
@@ -28,10 +29,9 @@ INPUTS = {"combined (one road, axle delays at the current speed)": "combined", "
 COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
 
 
-class FrequencyView(pn.viewable.Viewer):
+class FrequencyView(TabView):
     """Bode plots of one output for both variants; natural frequencies marked."""
 
-    state = param.ClassSelector(class_=SessionState)
     output = param.Selector(default="a_z_s", objects={v: k for k, v in OUTPUT_LABELS.items()})
     road_input = param.Selector(default="combined", objects=INPUTS)
     scale = param.Selector(default="dB", objects=["dB", "linear"])
@@ -58,9 +58,9 @@ class FrequencyView(pn.viewable.Viewer):
         self.controls = pn.Param(self.param, parameters=["output", "road_input", "scale"], show_name=False,
                                  widgets={"scale": pn.widgets.RadioButtonGroup}, default_layout=pn.Row)
         self.note = pn.pane.Markdown("", margin=(0, 10))
-        self.state.param.watch(self._update, ["result"])
-        self.param.watch(self._update, ["output", "road_input", "scale"])
-        self._update()
+        self.state.param.watch(self.schedule, ["result"])
+        self.param.watch(self.schedule, ["output", "road_input", "scale"])
+        self.schedule()
 
     def _update(self, *_):
         result = self.state.result

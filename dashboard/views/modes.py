@@ -6,7 +6,7 @@ import pandas as pd
 import panel as pn
 import param
 
-from ..state import SessionState
+from .base import TabView
 
 
 def mode_rows(result) -> pd.DataFrame:
@@ -24,10 +24,9 @@ def mode_rows(result) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-class ModesView(pn.viewable.Viewer):
+class ModesView(TabView):
     """Mode table; clicking an oscillatory mode animates it in the schematic."""
 
-    state = param.ClassSelector(class_=SessionState)
 
     def __init__(self, **params):
         super().__init__(**params)
@@ -37,8 +36,8 @@ class ModesView(pn.viewable.Viewer):
         self.back = pn.widgets.Button(name="Back to the time response", button_type="default")
         self.back.on_click(lambda *_: setattr(self.state, "selected_mode", None))
         self.table.param.watch(self._select, "selection")
-        self.state.param.watch(self._update, ["result"])
-        self._update()
+        self.state.param.watch(self.schedule, ["result"])
+        self.schedule()
 
     def _update(self, *_):
         if self.state.result is not None:

@@ -7,7 +7,8 @@ import panel as pn
 import param
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
-from ..state import QUANTITY_PREFIX, SessionState, decimate_minmax
+from .base import TabView
+from ..state import QUANTITY_PREFIX, decimate_minmax
 from .style import DASH, WIDTH, colour_of, make_figure
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
@@ -28,10 +29,9 @@ def y_label(output: str, prefix: str) -> str:
     return f"{prefix}{output} [{angular if output.startswith('th') else linear}]"
 
 
-class TimeResponseView(pn.viewable.Viewer):
+class TimeResponseView(TabView):
     """Linked time plots of both variants; data sources are created once and updated."""
 
-    state = param.ClassSelector(class_=SessionState)
 
     def __init__(self, **params):
         super().__init__(**params)
@@ -59,8 +59,8 @@ class TimeResponseView(pn.viewable.Viewer):
         road.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
         self.figures.append(road)
         self.caption = pn.pane.Markdown("", margin=(0, 10))
-        self.state.param.watch(self._update, ["result", "quantity"])
-        self._update()
+        self.state.param.watch(self.schedule, ["result", "quantity"])
+        self.schedule()
 
     def _update(self, *_):
         result = self.state.result

@@ -7,14 +7,14 @@ import panel as pn
 import param
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
-from ..state import SessionState, decimate_minmax
+from .base import TabView
+from ..state import decimate_minmax
 from .style import DASH, WIDTH, colour_of, make_figure
 
 
-class TireLoadsView(pn.viewable.Viewer):
+class TireLoadsView(TabView):
     """F_t1..F_t3 (N, + = more compression), A solid vs B dashed, and a summary table."""
 
-    state = param.ClassSelector(class_=SessionState)
 
     def __init__(self, **params):
         super().__init__(**params)
@@ -43,8 +43,8 @@ class TireLoadsView(pn.viewable.Viewer):
         diff.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
         self.figures.append(diff)
         self.table = pn.pane.HTML("", sizing_mode="stretch_width")
-        self.state.param.watch(self._update, ["result"])
-        self._update()
+        self.state.param.watch(self.schedule, ["result"])
+        self.schedule()
 
     def _update(self, *_):
         result = self.state.result
