@@ -20,6 +20,9 @@ def modal_recursion(a, b, u, F, p0, q0, out):  # pragma: no cover - compiled
         ξ[k+1] = λ·ξ[k] + g[k],
         [Re g; Im g] = F[:2m] @ u[k] + F[2m:] @ u[k+1]
 
+    Modal coordinates below 1e-200 (SI units: far below any physical motion)
+    are set to 0 rather than left to decay into slow subnormal numbers.
+
     u is (N, 3) and F (4m, 3).  The forcing is formed inside the loop so no
     (N, 4m) temporary is allocated.  Fills and returns ``out`` (N, 2m):
     [p_0..p_{m-1}, q_0..q_{m-1}] (allocated by numpy, which reuses freed
@@ -41,10 +44,10 @@ def modal_recursion(a, b, u, F, p0, q0, out):  # pragma: no cover - compiled
             gq = F[jq, 0] * u0 + F[jq, 1] * u1 + F[jq, 2] * u2 + F[jq1, 0] * v0 + F[jq1, 1] * v1 + F[jq1, 2] * v2
             pj = a[j] * p[j] - b[j] * q[j] + gp
             qj = b[j] * p[j] + a[j] * q[j] + gq
-            # a decayed mode would otherwise sit on subnormal numbers, which are ~100x slower everywhere after
-            if abs(pj) < 1e-280:
+            # a decayed mode would otherwise sink into subnormal numbers, ~100x slower in every later product
+            if abs(pj) < 1e-200:
                 pj = 0.0
-            if abs(qj) < 1e-280:
+            if abs(qj) < 1e-200:
                 qj = 0.0
             p[j] = pj
             q[j] = qj
@@ -64,5 +67,5 @@ def matrix_recursion(Phi, forcing, x0, out):  # pragma: no cover - compiled
             acc = forcing[k, i]
             for j in range(n):
                 acc += Phi[i, j] * out[k, j]
-            out[k + 1, i] = acc if abs(acc) >= 1e-280 else 0.0
+            out[k + 1, i] = acc if abs(acc) >= 1e-200 else 0.0
     return out
