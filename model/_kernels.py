@@ -8,7 +8,6 @@ of ~90 ms for 25,001 steps of the 9-DOF model.
 from __future__ import annotations
 
 import numba
-import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)

@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import panel as pn
 import pytest
 
 from dashboard.app import App

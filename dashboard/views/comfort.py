@@ -12,7 +12,7 @@ from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 
 from ..state import SWEEP_SPEEDS, decimate_minmax
 from .base import TabView
-from .style import DASH, WIDTH, colour_of, make_figure
+from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
 
 SLOT_COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
 BAND_COLOURS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
@@ -32,12 +32,12 @@ class ComfortView(TabView):
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
         w_items, t_items = [], []
         for slot in ("A", "B"):
-            src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+            src = empty_trace()
             self.sources[(slot, "a_wk")] = src
             r = self.weighted.line("x", "y", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=WIDTH[slot] - 0.8, name=f"{slot} Wk seat")
             w_items.append(LegendItem(label=slot, renderers=[r]))
             for axle in (1, 2, 3):
-                src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+                src = empty_trace()
                 self.sources[(slot, f"F{axle}")] = src
                 r = self.tires.line("x", "y", source=src, color=colour_of(f"F_t{axle}"), line_dash=DASH[slot], line_width=WIDTH[slot] - 0.6,
                                     name=f"{slot} total F_t{axle}")

@@ -732,7 +732,7 @@ class SchematicView(pn.viewable.Viewer):
 
         self.player = pn.widgets.Player(label="time", start=0, end=1, value=0, interval=PLAYER_INTERVAL_MS,
                                         loop_policy="loop", show_loop_controls=True, show_value=False,
-                                        sizing_mode="stretch_width", height=70)
+                                        sizing_mode="stretch_width", height=100)
         self.magnification = pn.widgets.FloatSlider.from_param(
             state.param.magnification, label="Magnification (×)", start=0.5, end=50.0, step=0.5, sizing_mode="stretch_width")
         self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"},

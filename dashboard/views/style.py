@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from bokeh.models import HoverTool
+import numpy as np
+from bokeh.models import ColumnDataSource, HoverTool
 from bokeh.plotting import figure
 
 BODY_COLOURS = {
@@ -55,3 +56,8 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
     fig.add_tools(HoverTool(tooltips=[("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")], mode="mouse"))
     fig.title.text_font_size = "11pt"
     return fig
+
+
+def empty_trace() -> ColumnDataSource:
+    """A line's data source, empty until the first result arrives."""
+    return ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import panel as pn
-import param
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
 from .base import TabView
 from ..state import QUANTITY_PREFIX, decimate_minmax
-from .style import DASH, WIDTH, colour_of, make_figure
+from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -43,7 +42,7 @@ class TimeResponseView(TabView):
             items = []
             for out in outputs:
                 for slot in ("A", "B"):
-                    src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+                    src = empty_trace()
                     self.sources[(slot, out)] = src
                     r = fig.line("x", "y", source=src, color=colour_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
                     items.append((slot, out, r))
@@ -53,7 +52,7 @@ class TimeResponseView(TabView):
         road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, height=210)
         items = []
         for i, colour in enumerate(("#444444", "#8c564b", "#9467bd"), start=1):
-            src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+            src = empty_trace()
             self.sources[("road", f"u{i}")] = src
             items.append(LegendItem(label=f"u{i}", renderers=[road.line("x", "y", source=src, color=colour, line_width=2, name=f"u{i}")]))
         road.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import panel as pn
-import param
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
 from .base import TabView
 from ..state import decimate_minmax
-from .style import DASH, WIDTH, colour_of, make_figure
+from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
 
 
 class TireLoadsView(TabView):
@@ -26,7 +25,7 @@ class TireLoadsView(TabView):
             fig = make_figure(f"Dynamic tire force, axle {axle} ({out}, + = more compression)", "F [N]", x_range=self.x_range, height=200)
             items = []
             for slot in ("A", "B"):
-                src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+                src = empty_trace()
                 self.sources[(slot, out)] = src
                 r = fig.line("x", "y", source=src, color=colour_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
                 items.append(LegendItem(label=slot, renderers=[r]))
@@ -36,7 +35,7 @@ class TireLoadsView(TabView):
         diff = make_figure("Rear load sharing F_t2 − F_t3 (0 = perfectly equal)", "ΔF [N]", x_range=self.x_range, height=200)
         items = []
         for slot in ("A", "B"):
-            src = ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+            src = empty_trace()
             self.sources[(slot, "dF23")] = src
             r = diff.line("x", "y", source=src, color="#d62728", line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} F_t2 - F_t3")
             items.append(LegendItem(label=slot, renderers=[r]))
