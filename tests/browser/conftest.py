@@ -62,19 +62,27 @@ def server(tmp_path_factory):
         cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT,
     )
     url = f"http://127.0.0.1:{port}/app"
+    # First wait for the port (cheap), then one warm-up GET with a long timeout. Every GET of /app builds a
+    # whole session (2-4 s), so polling it with a short timeout only piles up abandoned sessions.
     deadline = time.time() + 60
-    while time.time() < deadline:
-        try:
-            with urllib.request.urlopen(url, timeout=2) as resp:
-                if resp.status == 200:
-                    break
-        except OSError:
-            time.sleep(0.3)
+    while True:
         if proc.poll() is not None:
             pytest.fail("panel serve exited:\n" + log.read_text())
-    else:
+        try:
+            with socket.create_connection(("127.0.0.1", port), timeout=1):
+                break
+        except OSError:
+            if time.time() > deadline:
+                proc.terminate()
+                pytest.fail("panel serve did not listen within 60 s:\n" + log.read_text())
+            time.sleep(0.1)
+    try:
+        with urllib.request.urlopen(url, timeout=max(5.0, deadline - time.time())) as resp:
+            if resp.status != 200:
+                raise OSError(f"HTTP {resp.status}")
+    except OSError as err:
         proc.terminate()
-        pytest.fail("panel serve did not answer within 60 s:\n" + log.read_text())
+        pytest.fail(f"panel serve did not serve {url} ({err}):\n" + log.read_text())
     yield Server(url, log, proc)
     proc.terminate()
     try:

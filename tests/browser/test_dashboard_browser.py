@@ -1,0 +1,412 @@
+"""Real-browser tests of the served dashboard (Playwright + Debian's Chromium).
+
+The tests run on the session-scoped ``panel serve`` of tests/browser/conftest.py.
+Tests that change a session's inputs open their own page (their own Panel
+session); the play / tabs / rejected-input tests leave the state as they found
+it and share one page (``shared``), which also serves as the untouched session
+of the two-session test.  Pages are read through the
+public BokehJS document (``Bokeh.documents[0]``, models by name) and driven
+through the real UI: keyboard on the slider handles, clicks on the Player and
+the tabs, a real ``<select>``.
+
+Run: ``.venv/bin/python -m pytest -q -p no:cacheprovider tests/browser -s``
+(``-s`` shows the measured page-ready time and slider latency).
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+from playwright.sync_api import Page, expect
+
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
+
+ROOT = Path(__file__).resolve().parents[2]
+SCREENSHOT = ROOT / "assets" / "screenshot.png"
+LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1", "[::1]"}
+TIMEOUT_MS = 30_000
+
+#: Figures on the first tab ("Time response": 7 DOF plots + the road plot) plus the schematic.
+FIRST_TAB_FIGURES = 8 + 1
+
+# -- JavaScript read through the public BokehJS document ----------------------------------
+READY_JS = """() => {
+  const d = window.Bokeh && Bokeh.documents && Bokeh.documents[0];
+  if (!d || !d.is_idle || d.get_model_by_name('B z_ch') == null || d.get_model_by_name('A z_ch') == null) return false;
+  if (window.__ready_ms === undefined) window.__ready_ms = performance.now();
+  return true;
+}"""
+
+CHECKSUM_JS = """(name) => {
+  const r = Bokeh.documents[0].get_model_by_name(name);
+  const y = r.data_source.data.y;
+  let s = 0;
+  for (let i = 0; i < y.length; i++) s += y[i] * y[i];
+  return [y.length, s];
+}"""
+
+#: Arms a probe: the time of the first keydown and of the first change of a renderer's data (rAF polling).
+PROBE_JS = """(name) => {
+  const src = Bokeh.documents[0].get_model_by_name(name).data_source;
+  const sum = () => { const y = src.data.y; let s = 0; for (let i = 0; i < y.length; i++) s += y[i] * y[i]; return y.length + ':' + s; };
+  const probe = {base: sum(), t_input: null, t_change: null};
+  window.__probe = probe;
+  document.addEventListener('keydown', () => { if (probe.t_input === null) probe.t_input = performance.now(); }, {capture: true});
+  const tick = () => {
+    if (sum() !== probe.base) { probe.t_change = performance.now(); return; }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}"""
+
+#: The schematic's glyph sources (no names in schematic.py): found by their columns and part names.
+SCHEMATIC_JS = """() => {
+  const d = Bokeh.documents[0];
+  let bodies = null, wheels = null, label = null;
+  for (const m of d.all_models) {
+    const data = m.data;
+    if (data && data.vi !== undefined && Array.isArray(data.name)) {
+      if (data.ys !== undefined && data.name.includes('chassis')) bodies = m;
+      if (data.r !== undefined && data.name.some(n => n.startsWith('wheel'))) wheels = m;
+    }
+    if (typeof m.text === 'string' && /^(t = |phase |no result)/.test(m.text) && 'x_units' in m) label = m;
+  }
+  if (!bodies || !wheels || !label) return null;
+  const ys = [];
+  for (const row of bodies.data.ys) for (const v of row) ys.push(v);
+  for (const v of wheels.data.y) ys.push(v);
+  return {ys: ys, label: label.text};
+}"""
+
+#: Per visible Bokeh figure: its canvases' size and whether any pixel was drawn.
+FIGURES_DRAWN_JS = """(figs) => figs.map(f => {
+  const canvases = [];
+  const walk = (root) => { for (const el of root.querySelectorAll('*')) {
+    if (el.tagName === 'CANVAS') canvases.push(el);
+    if (el.shadowRoot) walk(el.shadowRoot);
+  } };
+  walk(f.shadowRoot || f);
+  let drawn = 0, w = 0, h = 0;
+  for (const c of canvases) {
+    w = Math.max(w, c.width); h = Math.max(h, c.height);
+    if (!c.width || !c.height) continue;
+    const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    for (let i = 3; i < px.length; i += 4 * 7) { if (px[i] !== 0) { drawn++; if (drawn > 50) break; } }
+  }
+  return {canvases: canvases.length, w: w, h: h, drawn: drawn};
+})"""
+
+
+# -- helpers ---------------------------------------------------------------------------------
+class PageWatch:
+    """Collects page errors, console errors and failed requests of one page."""
+
+    def __init__(self, page: Page):
+        self.page_errors: list[str] = []
+        self.console_errors: list[tuple[str, str]] = []  # (text, url)
+        self.failed_requests: list[tuple[str, str]] = []  # (url, failure)
+        page.on("pageerror", lambda exc: self.page_errors.append(str(exc)))
+        page.on("console", self._console)
+        page.on("requestfailed", lambda req: self.failed_requests.append((req.url, req.failure or "")))
+
+    def _console(self, msg) -> None:
+        if msg.type == "error":
+            self.console_errors.append((msg.text, (msg.location or {}).get("url", "")))
+
+    @staticmethod
+    def is_local(url: str) -> bool:
+        return urlparse(url).hostname in LOCAL_HOSTS or not urlparse(url).scheme.startswith("http")
+
+    def check(self) -> None:
+        assert not self.page_errors, f"JavaScript errors on the page: {self.page_errors}"
+        local_failures = [(u, f) for u, f in self.failed_requests if self.is_local(u)]
+        assert not local_failures, f"requests to the dashboard server failed: {local_failures}"
+        unexpected = [(text, url) for text, url in self.console_errors
+                      if not (text.startswith("Failed to load resource") and url and not self.is_local(url))]
+        assert not unexpected, f"console errors: {unexpected}"
+
+
+def start_dashboard(page: Page, url: str) -> float:
+    """Start navigating to the dashboard; returns the start time (perf_counter)."""
+    started = time.perf_counter()
+    page.goto(url, wait_until="commit")
+    return started
+
+
+def wait_dashboard(page: Page, started: float) -> float:
+    """Wait until the Bokeh document holds the plots and is idle; returns the wall time since ``started`` (s)."""
+    page.wait_for_function(READY_JS, timeout=TIMEOUT_MS)
+    return time.perf_counter() - started
+
+
+def open_dashboard(page: Page, url: str) -> float:
+    """Open the dashboard and wait until the Bokeh document holds the plots; returns the wall time (s)."""
+    return wait_dashboard(page, start_dashboard(page, url))
+
+
+def wait_server_idle(page: Page) -> None:
+    """Wait until the template's busy indicator (the header spinner) is off: the server sent everything."""
+    expect(page.locator(".loader.spin")).to_have_count(0, timeout=TIMEOUT_MS)
+
+
+def checksum(page: Page, name: str) -> tuple[int, float]:
+    n, s = page.evaluate(CHECKSUM_JS, name)
+    return int(n), float(s)
+
+
+def slider(page: Page, label_start: str):
+    """The Panel FloatSlider whose label starts with ``label_start``."""
+    title = page.locator(".bk-slider-title", has_text=re.compile("^" + re.escape(label_start)))
+    return page.locator(".bk-Slider").filter(has=title)
+
+
+def wait_for_new_checksum(page: Page, name: str, old: tuple[int, float], timeout_ms: int = TIMEOUT_MS) -> None:
+    page.wait_for_function(
+        """([name, n, s]) => { const r = Bokeh.documents[0].get_model_by_name(name); const y = r.data_source.data.y;
+             let t = 0; for (let i = 0; i < y.length; i++) t += y[i] * y[i]; return y.length !== n || t !== s; }""",
+        arg=[name, old[0], old[1]], timeout=timeout_ms)
+
+
+def press_slider(page: Page, label_start: str, key: str = "ArrowRight", times: int = 3) -> str:
+    """Move a sidebar slider with the keyboard on its handle; returns the label before."""
+    sl = slider(page, label_start)
+    expect(sl).to_have_count(1)
+    title = sl.locator(".bk-slider-title")
+    before = title.inner_text()
+    handle = sl.locator(".noUi-handle")
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    for _ in range(times):
+        handle.press(key)
+    return before
+
+
+def visible_figures(page: Page) -> list[dict]:
+    return page.locator(".bk-Figure:visible").evaluate_all(FIGURES_DRAWN_JS)
+
+
+def assert_clean_log(server) -> None:
+    log = server.log_text()
+    assert "Traceback" not in log, "Python traceback in the panel serve log:\n" + log[-4000:]
+    assert "ERROR" not in log, "ERROR in the panel serve log:\n" + log[-4000:]
+
+
+@pytest.fixture(scope="module")
+def shared(browser, browser_context_args, server):
+    """One dashboard page shared by the tests that leave its state as they found it (saves page loads)."""
+    context = browser.new_context(**browser_context_args)
+    page = context.new_page()
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    yield page, watch
+    context.close()
+
+
+def wait_plots_drawn(page: Page, minimum: int = FIRST_TAB_FIGURES) -> list[dict]:
+    """Wait until at least ``minimum`` visible figures have drawn canvases."""
+    deadline = time.time() + TIMEOUT_MS / 1e3
+    figs: list[dict] = []
+    while time.time() < deadline:
+        figs = visible_figures(page)
+        if sum(1 for f in figs if f["canvases"] and f["w"] > 0 and f["drawn"] > 0) >= minimum:
+            return figs
+        page.wait_for_timeout(100)
+    return figs
+
+
+# -- tests -------------------------------------------------------------------------------------
+def test_page_renders_without_errors(page: Page, server):
+    watch = PageWatch(page)
+    wall = open_dashboard(page, server.url)
+    ready_ms = page.evaluate("() => window.__ready_ms")
+    print(f"\n[browser] page interactive (Bokeh document with all models, idle): {ready_ms / 1e3:.2f} s after "
+          f"navigation start (performance.now), {wall:.2f} s wall clock from page.goto; the issue asks for <= 8 s")
+
+    figs = wait_plots_drawn(page)
+    drawn = [f for f in figs if f["canvases"] and f["w"] > 0 and f["drawn"] > 0]
+    assert len(drawn) >= FIRST_TAB_FIGURES, f"only {len(drawn)} of the visible figures drew anything: {figs}"
+    # Playwright's CSS pierces the open shadow roots of the Bokeh views
+    assert page.locator(".bk-Figure:visible canvas").count() >= FIRST_TAB_FIGURES
+    assert checksum(page, "B z_ch")[0] > 0 and checksum(page, "A z_ch")[0] > 0, "the time traces are empty"
+
+    page.wait_for_timeout(300)  # late console messages
+    watch.check()
+    non_local = [u for u, _ in watch.failed_requests if not watch.is_local(u)]
+    if non_local:
+        print(f"[browser] ignored failed non-local requests (offline machine): {sorted(set(non_local))}")
+    assert_clean_log(server)
+
+
+def test_screenshot(page: Page, server):
+    """Full-page screenshot for the README: sidebar, schematic and every plot of the first tab.
+
+    The template scrolls its sidebar and main area inside a fixed-height body, so the
+    viewport is made as tall as their content (1600 px wide) before the shot.
+    """
+    open_dashboard(page, server.url)
+    wait_plots_drawn(page)
+    content = page.evaluate("""() => {
+      const h = (sel) => { const e = document.querySelector(sel); return e ? e.getBoundingClientRect().top + e.scrollHeight : 0; };
+      return Math.ceil(Math.max(h('#main'), h('#sidebar'), document.body.scrollHeight));
+    }""")
+    page.set_viewport_size({"width": 1600, "height": int(min(max(content, 1000), 3200))})
+    page.wait_for_timeout(300)  # re-layout after the resize
+    wait_server_idle(page)
+    figs = wait_plots_drawn(page)
+    assert sum(1 for f in figs if f["drawn"] > 0) >= FIRST_TAB_FIGURES, figs
+    page.wait_for_timeout(500)  # let the last frame settle
+    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SCREENSHOT), full_page=True)
+    assert SCREENSHOT.stat().st_size > 50_000
+    print(f"\n[browser] screenshot ({page.viewport_size['width']}x{page.viewport_size['height']}) written to {SCREENSHOT}")
+
+
+def slider_latency_ms(page: Page, label_start: str, key: str, times: int, renderer: str = "B z_ch") -> float:
+    """Press ``key`` ``times`` on a slider; ms from the first keydown to the first change of ``renderer``'s data."""
+    old = checksum(page, renderer)
+    page.evaluate(PROBE_JS, renderer)
+    press_slider(page, label_start, key, times)
+    wait_for_new_checksum(page, renderer, old)
+    page.wait_for_function("() => window.__probe.t_change !== null", timeout=TIMEOUT_MS)
+    probe = page.evaluate("() => window.__probe")
+    assert probe["t_input"] is not None, probe
+    return probe["t_change"] - probe["t_input"]
+
+
+def test_slider_changes_plots(page: Page, server):
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    a0, b0 = checksum(page, "A z_ch"), checksum(page, "B z_ch")
+    title = slider(page, "k_Ls").locator(".bk-slider-title")
+    expect(title).to_have_text("k_Ls [N/m]: 400k")
+
+    first = slider_latency_ms(page, "k_Ls", "ArrowRight", 1)
+    expect(title).to_have_text("k_Ls [N/m]: 401k")  # one step of 1,000 N/m
+    wait_server_idle(page)
+    b1 = checksum(page, "B z_ch")
+    again = slider_latency_ms(page, "k_Ls", "ArrowRight", 2)
+    expect(title).to_have_text("k_Ls [N/m]: 403k")
+    wait_server_idle(page)
+    print(f"\n[browser] k_Ls slider, key press -> first change of the 'B z_ch' data in the browser: "
+          f"{first:.0f} ms for the page's first change, {again:.0f} ms for a later one (the issue asks for <= 250 ms)")
+
+    b3 = checksum(page, "B z_ch")
+    assert b0 != b1 != b3 and b3 != b0, "B z_ch (9dof, uses k_Ls) did not follow the slider"
+    assert b3[0] > 0
+    assert checksum(page, "A z_ch") == a0, "A z_ch (8dof, has no k_Ls) changed"
+    watch.check()
+    assert_clean_log(server)
+
+
+def test_play_animates_schematic(shared, server):
+    page, watch = shared
+    first = page.evaluate(SCHEMATIC_JS)
+    assert first is not None, "schematic sources or time label not found in the Bokeh document"
+    assert re.fullmatch(r"t = \d+\.\d\d s", first["label"]), first["label"]
+    player = page.locator(".bk-panel-models-widgets-Player")
+    expect(player).to_have_count(1)
+    player.locator("button.play").click()
+    page.wait_for_timeout(1000)
+    one = page.evaluate(SCHEMATIC_JS)
+    # a second read while still playing: poll (up to 3 s) until the drawing has moved on from the first read
+    two, deadline = one, time.time() + 3
+    while time.time() < deadline and (two["ys"] == one["ys"] or two["label"] == one["label"]):
+        page.wait_for_timeout(100)
+        two = page.evaluate(SCHEMATIC_JS)
+    player.locator("button.pause").click()
+    assert one["label"] != first["label"], f"time label did not move: {one['label']}"
+    assert two["label"] != one["label"], f"time label stopped while playing: {one['label']} -> {two['label']}"
+    assert two["ys"] != one["ys"], "schematic y coordinates did not change while playing"
+    assert re.fullmatch(r"t = \d+\.\d\d s", two["label"]), two["label"]
+    # paused: the frame stays put
+    page.wait_for_timeout(200)
+    paused = page.evaluate(SCHEMATIC_JS)
+    page.wait_for_timeout(400)
+    assert page.evaluate(SCHEMATIC_JS) == paused, "the schematic kept moving after pause"
+    watch.check()
+    assert_clean_log(server)
+
+
+def test_tabs_switch(shared, server):
+    page, watch = shared
+    tab = lambda name: page.locator(".bk-tab", has_text=name)  # noqa: E731
+
+    tab("Frequency response").click()
+    expect(page.get_by_text("Faint vertical lines")).to_be_visible()
+    figs = wait_plots_drawn(page, minimum=3)  # schematic + magnitude + phase
+    heights = sorted(f["h"] for f in figs if f["drawn"] > 0)
+    assert len(heights) == 3, f"visible figures on the frequency tab: {figs}"
+    assert any(abs(h - 300) <= 2 for h in heights) and any(abs(h - 240) <= 2 for h in heights), heights
+
+    tab("Modes").click()
+    table = page.locator(".tabulator")
+    expect(table).to_be_visible()
+    expect(table).to_contain_text("Hz")
+    expect(table).to_contain_text("chassis pitch")
+
+    tab("Equations").click()
+    expect(page.get_by_text("DOFs q = [")).to_be_visible()
+    expect(page.get_by_text(re.compile(r"^9dof: "))).to_be_visible()
+
+    tab("Time response").click()
+    assert len([f for f in wait_plots_drawn(page) if f["drawn"] > 0]) >= FIRST_TAB_FIGURES
+    watch.check()
+    assert_clean_log(server)
+
+
+def test_rejected_input_shows_message_and_keeps_plots(shared, server):
+    page, watch = shared
+    wait_server_idle(page)
+    b0 = checksum(page, "B z_ch")
+    select = page.locator(".bk-panel-models-widgets-CustomSelect").filter(has_text="variant B").locator("select")
+    expect(select).to_have_count(1)
+    alert = page.locator(".alert-danger")
+    expect(alert).to_be_hidden()
+
+    select.select_option("10dof")  # m_Ls = 0 kg by default: the model rejects 10dof
+    expect(alert).to_be_visible()
+    expect(alert).to_contain_text("m_Ls")
+    expect(alert).to_contain_text("Input rejected")
+    wait_server_idle(page)
+    assert checksum(page, "B z_ch") == b0, "the plots did not keep the last valid result"
+
+    select.select_option("9dof")
+    expect(alert).to_be_hidden()
+    wait_server_idle(page)
+    assert checksum(page, "B z_ch") == b0
+    watch.check()
+    assert_clean_log(server)
+
+
+def test_two_sessions_are_independent(shared, browser, browser_context_args, server):
+    """The shared page is one session; a second page in its own context is another."""
+    p1, w1 = shared
+    context = browser.new_context(**browser_context_args)
+    try:
+        p2 = context.new_page()
+        w2 = PageWatch(p2)
+        open_dashboard(p2, server.url)
+        wait_server_idle(p1)
+        wait_server_idle(p2)
+        b1, b2 = checksum(p1, "B z_ch"), checksum(p2, "B z_ch")
+        assert b1 == b2, "two fresh sessions with the same inputs should show the same result"
+        expect(slider(p1, "k_Ls").locator(".bk-slider-title")).to_have_text("k_Ls [N/m]: 400k")
+
+        press_slider(p2, "k_Ls", "ArrowLeft", 2)
+        wait_for_new_checksum(p2, "B z_ch", b2)
+        expect(slider(p2, "k_Ls").locator(".bk-slider-title")).to_have_text("k_Ls [N/m]: 398k")
+        wait_server_idle(p2)
+        wait_server_idle(p1)
+        assert checksum(p2, "B z_ch") != b2
+        assert checksum(p1, "B z_ch") == b1, "moving k_Ls in one session changed the other session's plot"
+        expect(slider(p1, "k_Ls").locator(".bk-slider-title")).to_have_text("k_Ls [N/m]: 400k")
+        w1.check()
+        w2.check()
+    finally:
+        context.close()
+    assert_clean_log(server)
