@@ -30,7 +30,7 @@ def parameter_widget(spec) -> pn.widgets.FloatSlider:
     lo, hi = spec.softbounds or spec.bounds
     symbol = f" ({spec.symbol})" if spec.symbol not in ("-", spec.name) else ""
     return pn.widgets.FloatSlider(
-        name=f"{spec.name}{symbol} [{spec.unit}]",
+        label=f"{spec.name}{symbol} [{spec.unit}]",
         start=lo,
         end=hi,
         step=_nice_step(lo, hi),
@@ -67,11 +67,11 @@ class Controls(pn.viewable.Viewer):
         for name, w in self.widgets.items():
             w.param.watch(lambda e, name=name: s.set_value(name, e.new), "value")
         self.beam_length = pn.widgets.FloatSlider(
-            name="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, step=0.01,
+            label="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, step=0.01,
             value=s.values["s_3"] - s.values["s_2"], sizing_mode="stretch_width")
         self.beam_length.param.watch(self._beam, "value")
         self.distances = pn.pane.Markdown("", styles={"font-size": "9pt"}, margin=(0, 5))
-        self.reset = pn.widgets.Button(name="Reset to defaults", button_type="warning", sizing_mode="stretch_width")
+        self.reset = pn.widgets.Button(label="Reset to defaults", color="warning", sizing_mode="stretch_width")
         self.reset.on_click(lambda *_: s.reset())
         s.param.watch(self._sync, "values")
         self._sync()
@@ -103,27 +103,27 @@ class Controls(pn.viewable.Viewer):
     def __panel__(self):
         s = self.state
         compare = pn.Card(
-            pn.widgets.Select.from_param(s.param.variant_a, name="variant A (solid)"),
-            pn.widgets.Select.from_param(s.param.variant_b, name="variant B (dashed)"),
-            pn.widgets.Select.from_param(s.param.preset, name="preset"),
+            pn.widgets.Select.from_param(s.param.variant_a, label="variant A (solid)"),
+            pn.widgets.Select.from_param(s.param.variant_b, label="variant B (dashed)"),
+            pn.widgets.Select.from_param(s.param.preset, label="preset"),
             pn.pane.Markdown(PRESETS[s.preset]["source"], styles={"font-size": "8.5pt"}),
             self.reset,
             title="Compare", sizing_mode="stretch_width",
         )
         road = pn.Card(
             pn.widgets.RadioButtonGroup.from_param(s.param.road, sizing_mode="stretch_width"),
-            pn.widgets.FloatSlider.from_param(s.param.speed, name="speed v [m/s]", step=0.1),
-            pn.widgets.FloatSlider.from_param(s.param.bump_height, name="bump height [m]", step=0.005),
-            pn.widgets.FloatSlider.from_param(s.param.ramp_length, name="ramp length [m]", step=0.05),
-            pn.widgets.FloatSlider.from_param(s.param.plateau_length, name="plateau length [m]", step=0.05),
-            pn.widgets.FloatSlider.from_param(s.param.start_time, name="axle 1 meets the bump at [s]", step=0.1),
-            pn.widgets.Select.from_param(s.param.road_class, name="ISO 8608 class"),
-            pn.widgets.IntInput.from_param(s.param.road_seed, name="random seed"),
+            pn.widgets.FloatSlider.from_param(s.param.speed, label="speed v [m/s]", step=0.1),
+            pn.widgets.FloatSlider.from_param(s.param.bump_height, label="bump height [m]", step=0.005),
+            pn.widgets.FloatSlider.from_param(s.param.ramp_length, label="ramp length [m]", step=0.05),
+            pn.widgets.FloatSlider.from_param(s.param.plateau_length, label="plateau length [m]", step=0.05),
+            pn.widgets.FloatSlider.from_param(s.param.start_time, label="axle 1 meets the bump at [s]", step=0.1),
+            pn.widgets.Select.from_param(s.param.road_class, label="ISO 8608 class"),
+            pn.widgets.IntInput.from_param(s.param.road_seed, label="random seed"),
             title="Road and bump", sizing_mode="stretch_width",
         )
         sim = pn.Card(
-            pn.widgets.FloatSlider.from_param(s.param.duration, name="duration [s]", step=0.5),
-            pn.widgets.Select.from_param(s.param.dt, name="time step dt [s]"),
+            pn.widgets.FloatSlider.from_param(s.param.duration, label="duration [s]", step=0.5),
+            pn.widgets.Select.from_param(s.param.dt, label="time step dt [s]"),
             pn.widgets.RadioButtonGroup.from_param(s.param.quantity, sizing_mode="stretch_width"),
             title="Simulation", sizing_mode="stretch_width",
         )

@@ -69,8 +69,8 @@ class ComfortView(TabView):
         self.sweep_aw.add_layout(self.sweep_legend)
         self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.controls = pn.Row(
-            pn.widgets.Select.from_param(self.state.param.comfort_threshold, name="comfort limit a_w [m/s²]", width=220),
-            pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, name="daily exposure [h]", width=160),
+            pn.widgets.Select.from_param(self.state.param.comfort_threshold, label="comfort limit a_w [m/s²]", width=220),
+            pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, label="daily exposure [h]", width=160),
         )
         self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours"])
         self.schedule()

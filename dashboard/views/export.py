@@ -38,7 +38,7 @@ class ExportView(pn.viewable.Viewer):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename="tandem_ride_traces.csv", button_type="primary",
+        self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename="tandem_ride_traces.csv", color="primary",
                                                     label="Download time traces (CSV)")
         self.json_download = pn.widgets.FileDownload(callback=self._json, filename="tandem_ride_parameters.json",
                                                      label="Download parameters (JSON)")

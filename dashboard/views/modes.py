@@ -33,7 +33,7 @@ class ModesView(TabView):
         self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ", "_index"]),
                                           hidden_columns=["_index", "index"], selectable=1, disabled=True, show_index=False,
                                           sizing_mode="stretch_width", height=460, layout="fit_data_stretch")
-        self.back = pn.widgets.Button(name="Back to the time response", button_type="default")
+        self.back = pn.widgets.Button(label="Back to the time response", color="default")
         self.back.on_click(lambda *_: setattr(self.state, "selected_mode", None))
         self.table.param.watch(self._select, "selection")
         self.state.param.watch(self.schedule, ["result"])
