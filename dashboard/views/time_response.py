@@ -83,7 +83,7 @@ class TimeResponseView(TabView):
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
             self.caption.object = (
                 f"**A = {result.order[0]}** (solid) vs **B = {result.order[1]}** (dashed) · {result.road_label} · "
-                f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept) · solved in {result.compute_ms:.0f} ms"
+                f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept)"
             )
 
     def __panel__(self):
