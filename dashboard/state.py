@@ -109,6 +109,7 @@ class SessionState(param.Parameterized):
     comfort_threshold = param.Selector(default=0.63, objects=[0.315, 0.63, 1.0, 1.6, 2.5],
                                        doc="seat a_w limit for the highest acceptable speed [m/s²] (ISO 2631-1 Annex C class edges)")
     exposure_hours = param.Number(8.0, bounds=(0.1, 24.0), doc="daily exposure for A(8) and the dose extrapolation [h]")
+    route_length = param.Number(10.0, bounds=(0.1, 1000.0), doc="route length of the random-road sweep: travel time = length / speed sets VDV and MSDV [km]")
 
     error = param.String(default="", doc="message of the last rejected input ('' when all is valid)")
     result = param.Parameter(default=None, doc="last valid Result")
@@ -273,10 +274,11 @@ class SessionState(param.Parameterized):
         """Speed sweep of both variants on the current road (the bump, or the ISO class otherwise)."""
         result = self.result
         road = Bump(self.bump_height, self.ramp_length, self.plateau_length) if self.road == "bump" else self.road_class
-        key = ("sweep", self.comfort_threshold, str(road))
+        key = ("sweep", self.comfort_threshold, str(road), self.route_length)
         if key not in result.extras:
             result.extras[key] = speed_sweep(TruckParameters(**result.parameters), variants=tuple(result.variants),
-                                             speeds=SWEEP_SPEEDS, road=road, comfort_threshold=self.comfort_threshold)
+                                             speeds=SWEEP_SPEEDS, road=road, comfort_threshold=self.comfort_threshold,
+                                             route_length_m=1e3 * self.route_length)
         return result.extras[key]
 
 

@@ -71,8 +71,9 @@ class ComfortView(TabView):
         self.controls = pn.Row(
             pn.widgets.Select.from_param(self.state.param.comfort_threshold, label="comfort limit a_w [m/s²]", width=220),
             pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, label="daily exposure [h]", width=160),
+            pn.widgets.FloatInput.from_param(self.state.param.route_length, label="route length (random road) [km]", width=200),
         )
-        self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours"])
+        self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours", "route_length"])
         self.schedule()
 
     def _update(self, *_) -> None:
@@ -137,7 +138,8 @@ class ComfortView(TabView):
             return
         slots = {"A": result.a, "B": result.b}
         with pn.io.hold():
-            road = "the bump" if self.state.road == "bump" else f"ISO 8608 class {self.state.road_class} (r.m.s. from the road PSD)"
+            road = ("the bump" if self.state.road == "bump" else
+                    f"ISO 8608 class {self.state.road_class} (r.m.s. from the road PSD; VDV and MSDV over a {self.state.route_length:g} km route)")
             lines = []
             top = 0.0
             for slot, vr in slots.items():

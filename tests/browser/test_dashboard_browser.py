@@ -343,6 +343,13 @@ def test_tabs_switch(shared, server):
     assert len(heights) == 3, f"visible figures on the frequency tab: {figs}"
     assert any(abs(h - 300) <= 2 for h in heights) and any(abs(h - 240) <= 2 for h in heights), heights
 
+    tab("Ride comfort & loads").click()
+    # the ISO 2631 table of this run, then the speed sweep (it follows on the next tick)
+    expect(page.get_by_text("ISO 2631 class")).to_be_visible()
+    expect(page.get_by_text(re.compile("Highest acceptable speed")).first).to_be_visible(timeout=15000)
+    figs = wait_plots_drawn(page, minimum=5)  # schematic + weighted seat + tire forces + two sweep plots
+    assert len([f for f in figs if f["drawn"] > 0]) >= 5, f"visible figures on the comfort tab: {figs}"
+
     tab("Modes").click()
     table = page.locator(".tabulator")
     expect(table).to_be_visible()
@@ -351,7 +358,7 @@ def test_tabs_switch(shared, server):
 
     tab("Equations").click()
     expect(page.get_by_text("DOFs q = [")).to_be_visible()
-    expect(page.get_by_text(re.compile(r"^9dof: "))).to_be_visible()
+    expect(page.get_by_role("heading", name=re.compile(r"^9dof: "))).to_be_visible()
 
     tab("Time response").click()
     assert len([f for f in wait_plots_drawn(page) if f["drawn"] > 0]) >= FIRST_TAB_FIGURES
