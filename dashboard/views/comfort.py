@@ -45,7 +45,7 @@ class ComfortView(TabView):
         self.weighted.add_layout(Legend(items=w_items, location="top_right", label_text_font_size="8pt"))
         self.tires.add_layout(Legend(items=t_items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
 
-        self.sweep_aw = make_figure("Speed sweep: seat a_w (bands = ISO 2631-1 Annex C comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
+        self.sweep_aw = make_figure("Speed sweep: seat a_w (bands: ISO 2631-1 comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
                                     height=300, y_range=Range1d(0, 2.0))
         for band, colour in zip(COMFORT_BANDS, BAND_COLOURS):
             top = band.upper if np.isfinite(band.upper) else 100.0
@@ -53,7 +53,7 @@ class ComfortView(TabView):
             self.sweep_aw.add_layout(Label(x=4, y=band.lower, x_units="screen", text=band.label, text_font_size="8pt", text_color="#555"))
         self.threshold_span = Span(location=self.state.comfort_threshold, dimension="width", line_color="black", line_dash="dashed")
         self.sweep_aw.add_layout(self.threshold_span)
-        self.sweep_dlc = make_figure("Speed sweep: worst dynamic load coefficient (r.m.s. dynamic / static)", "DLC", x_label="v [m/s]",
+        self.sweep_dlc = make_figure("Speed sweep: worst dynamic load coefficient", "DLC", x_label="v [m/s]",
                                      height=260, x_range=self.sweep_aw.x_range)
         self.sweep_dlc.add_layout(Span(location=1 / 3, dimension="width", line_color="black", line_dash="dotted"))
         self.sweep_dlc.add_layout(Label(x=4, y=1 / 3, x_units="screen", text="DLC = 1/3: 3σ reaches lift-off", text_font_size="8pt"))
@@ -65,7 +65,7 @@ class ComfortView(TabView):
             r = self.sweep_aw.line("x", "aw", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} a_w")
             self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} DLC")
             a_items.append(LegendItem(label=slot, renderers=[r]))
-        self.sweep_legend = Legend(items=a_items, location="top_left", label_text_font_size="9pt")
+        self.sweep_legend = Legend(items=a_items, location="top_right", label_text_font_size="9pt")
         self.sweep_aw.add_layout(self.sweep_legend)
         self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.controls = pn.Row(

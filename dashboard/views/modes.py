@@ -9,9 +9,12 @@ import param
 from .base import TabView
 
 
-def mode_rows(result) -> pd.DataFrame:
-    """One row per mode of both variants (rigid, oscillatory, overdamped)."""
-    rows = []
+def mode_rows(result) -> tuple[pd.DataFrame, list]:
+    """One row per mode of both variants (rigid, oscillatory, overdamped).
+
+    Returns the table and, per row, the oscillatory mode index (None for the others).
+    """
+    rows, indices = [], []
     for slot, vr in (("A", result.a), ("B", result.b)):
         md = vr.modes
         osc = 0
@@ -20,8 +23,9 @@ def mode_rows(result) -> pd.DataFrame:
             if row["kind"] == "oscillatory":
                 index, osc = osc, osc + 1
             rows.append({"slot": slot, "variant": vr.variant, "kind": row["kind"], "mode": row["label"],
-                         "f [Hz]": round(row["frequency_hz"], 3), "ζ": round(row["damping_ratio"], 3), "_index": index})
-    return pd.DataFrame(rows)
+                         "f [Hz]": round(row["frequency_hz"], 3), "ζ": round(row["damping_ratio"], 3)})
+            indices.append(index)
+    return pd.DataFrame(rows), indices
 
 
 class ModesView(TabView):
@@ -30,9 +34,10 @@ class ModesView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ", "_index"]),
-                                          hidden_columns=["_index", "index"], selectable=1, disabled=True, show_index=False,
-                                          sizing_mode="stretch_width", height=460, layout="fit_data_stretch")
+        self.mode_index: list = []
+        self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ"]),
+                                          selectable=1, disabled=True, show_index=False,
+                                          sizing_mode="stretch_width", height=660, layout="fit_data_stretch")
         self.back = pn.widgets.Button(label="Back to the time response", color="default")
         self.back.on_click(lambda *_: setattr(self.state, "selected_mode", None))
         self.table.param.watch(self._select, "selection")
@@ -41,19 +46,20 @@ class ModesView(TabView):
 
     def _update(self, *_):
         if self.state.result is not None:
-            self.table.value = mode_rows(self.state.result)
+            self.table.value, self.mode_index = mode_rows(self.state.result)
             self.table.selection = []
 
     def _select(self, event):
         if not event.new:
             return
         row = self.table.value.iloc[event.new[0]]
-        if row["_index"] is None or pd.isna(row["_index"]):
+        index = self.mode_index[event.new[0]]
+        if index is None:
             return
         slot = row["slot"]
         with param.parameterized.batch_call_watchers(self.state):
             self.state.schematic_variant = slot
-            self.state.selected_mode = (row["variant"], int(row["_index"]))
+            self.state.selected_mode = (row["variant"], index)
 
     def __panel__(self):
         return pn.Column(
