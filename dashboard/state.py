@@ -39,7 +39,7 @@ __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_
 DEFAULT_VALUES: dict[str, float] = {spec.name: spec.default for spec in PARAMETER_SPECS}
 QUANTITY_PREFIX = {"displacement": "", "velocity": "v_", "acceleration": "a_"}
 #: Frequency grid of every frequency plot (Hz).
-FREQUENCIES_HZ = np.logspace(np.log10(0.1), np.log10(50.0), 400)
+FREQUENCIES_HZ = np.logspace(np.log10(0.1), np.log10(50.0), 1000)  # fine enough for the axle-delay ripple
 FREQUENCY_OUTPUTS = ("z_ch", "th_ch", "z_c", "a_z_c", "z_s", "a_z_s", "z_w1", "z_w2", "z_w3", "F_t1", "F_t2", "F_t3")
 
 
