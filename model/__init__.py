@@ -8,44 +8,14 @@ Public API (see README and shared/design/MODEL.md)::
     r = simulate(m, t, u)             # r["z_ch"], r["a_z_s"], r["F_t2"], ...
 """
 
+from .comfort import COMFORT_BANDS, apply_weighting, comfort_class, ride_comfort, weighting_gain, weighting_response
 from .frequency import FrequencyResponse, axle_delays, frequency_response
+from .loads import StaticLoads, TireLoadReport, static_axle_loads, tire_load_report, tire_loads_from_signals
 from .modal import ModalAnalysis, modes
 from .parameters import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
-from .road import Bump, RoadCSV, bump_inputs, load_road_csv, profile_inputs, time_grid, axle_positions
-from .solver import SimulationResult, simulate
-from .system import TruckModel, build_model
-from .variants import VARIANT_NAMES, VARIANTS
-
-__all__ = [
-    "TruckParameters",
-    "PARAMETER_SPECS",
-    "GROUPS",
-    "PRESETS",
-    "build_model",
-    "TruckModel",
-    "VARIANTS",
-    "VARIANT_NAMES",
-    "simulate",
-    "SimulationResult",
-    "modes",
-    "ModalAnalysis",
-    "frequency_response",
-    "FrequencyResponse",
-    "axle_delays",
-    "Bump",
-    "bump_inputs",
-    "profile_inputs",
-    "axle_positions",
-    "time_grid",
-    "load_road_csv",
-    "RoadCSV",
-]
-
-# Ride comfort, motion sickness, random roads and tire loads
-from .comfort import COMFORT_BANDS, apply_weighting, comfort_class, ride_comfort, weighting_gain, weighting_response
-from .loads import StaticLoads, TireLoadReport, static_axle_loads, tire_load_report, tire_loads_from_signals
-from .road import random_road_inputs
+from .road import Bump, RoadCSV, axle_positions, bump_inputs, load_road_csv, profile_inputs, random_road_inputs, time_grid
 from .roughness import ISO8608_GD_N0, iso8608_profile, road_psd
+from .solver import SimulationResult, simulate
 from .stochastic import (
     SpeedLimit,
     SpeedSweep,
@@ -55,28 +25,22 @@ from .stochastic import (
     random_road_response,
     speed_sweep,
 )
+from .system import TruckModel, build_model
+from .variants import VARIANT_NAMES, VARIANTS
 
-__all__ += [
-    "ride_comfort",
-    "weighting_gain",
-    "weighting_response",
-    "apply_weighting",
-    "comfort_class",
-    "COMFORT_BANDS",
-    "iso8608_profile",
-    "road_psd",
-    "ISO8608_GD_N0",
-    "random_road_inputs",
-    "static_axle_loads",
-    "StaticLoads",
-    "tire_load_report",
-    "tire_loads_from_signals",
-    "TireLoadReport",
-    "random_road_response",
-    "StochasticResponse",
-    "speed_sweep",
-    "SpeedSweep",
-    "VariantSweep",
-    "max_safe_speed",
-    "SpeedLimit",
+__all__ = [
+    # parameters and models
+    "TruckParameters", "PARAMETER_SPECS", "GROUPS", "PRESETS",
+    "build_model", "TruckModel", "VARIANTS", "VARIANT_NAMES",
+    # responses
+    "simulate", "SimulationResult", "modes", "ModalAnalysis",
+    "frequency_response", "FrequencyResponse", "axle_delays",
+    # roads
+    "Bump", "bump_inputs", "profile_inputs", "axle_positions", "time_grid", "load_road_csv", "RoadCSV",
+    "random_road_inputs", "iso8608_profile", "road_psd", "ISO8608_GD_N0",
+    # ride comfort, motion sickness and tire loads
+    "ride_comfort", "weighting_gain", "weighting_response", "apply_weighting", "comfort_class", "COMFORT_BANDS",
+    "static_axle_loads", "StaticLoads", "tire_load_report", "tire_loads_from_signals", "TireLoadReport",
+    "random_road_response", "StochasticResponse", "speed_sweep", "SpeedSweep", "VariantSweep",
+    "max_safe_speed", "SpeedLimit",
 ]
