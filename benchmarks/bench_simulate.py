@@ -73,6 +73,7 @@ def bench(variant: str, base: TruckParameters):
 
     t_sim = median_time(run)
     t_sim_dropped = median_time(run, keep_result=False)
+    t_sim_lazy = median_time(lambda i: simulate(model, t, u))
 
     def rebuild(i):
         p = base.updated(k_s1=base.k_s1 * (1.0 + 1e-3 * (i + 1)), k_Ls=base.k_Ls * (1.0 + 1e-3 * (i + 1)))
@@ -82,7 +83,7 @@ def bench(variant: str, base: TruckParameters):
 
     t_build = median_time(rebuild)
     t_lsim = median_time(lambda i: signal.lsim(system, u, t, X0=np.zeros(n), interp=True))
-    return t.size, t_sim, t_build, t_lsim, deviation, t_sim_dropped
+    return t.size, t_sim, t_build, t_lsim, deviation, t_sim_dropped, t_sim_lazy
 
 
 def main() -> int:
@@ -92,10 +93,11 @@ def main() -> int:
     print(f"python {sys.version.split()[0]}, numpy {np.__version__}, {os.cpu_count()} CPUs, load average {load:.2f}, "
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     base = TruckParameters()
-    N, t_sim, t_build, t_lsim, dev, t_dropped = bench("9dof", base)
+    N, t_sim, t_build, t_lsim, dev, t_dropped, t_lazy = bench("9dof", base)
     print(f"\n9dof, {N:,} samples (simulate timed with the full state r.x formed)")
     print(f"  simulate, model built          {t_sim * 1e3:9.3f} ms")
     print(f"  same, each result dropped      {t_dropped * 1e3:9.3f} ms   ({t_lsim / t_dropped:.1f} x lsim: fresh page faults per call)")
+    print(f"  simulate alone (outputs lazy)  {t_lazy * 1e3:9.3f} ms   ({t_lsim / t_lazy:.1f} x lsim: modal trajectory only, outputs formed on access)")
     print(f"  build_model + simulate (new p) {t_build * 1e3:9.3f} ms")
     print(f"  scipy.signal.lsim              {t_lsim * 1e3:9.3f} ms")
     print(f"  speed-up, model built          {t_lsim / t_sim:9.1f} x   (goal >= {GOAL_BUILT:g} x)  {'OK' if t_lsim / t_sim >= GOAL_BUILT else 'MISSED'}")
@@ -106,7 +108,7 @@ def main() -> int:
     print(f"  {'variant':<11}{'simulate':>11}{'build+sim':>11}{'lsim':>11}{'x built':>9}{'x build':>9}{'deviation':>11}")
     for variant in ("8dof", "9dof-paper", "9dof", "10dof"):
         p = base.updated(m_Ls=50.0) if variant == "10dof" else base
-        _, ts, tb, tl, d, _ = bench(variant, p)
+        _, ts, tb, tl, d, _, _ = bench(variant, p)
         print(f"  {variant:<11}{ts * 1e3:9.3f}ms{tb * 1e3:9.3f}ms{tl * 1e3:9.1f}ms{tl / ts:8.1f}x{tl / tb:8.1f}x{d:11.2e}")
     return 0
 

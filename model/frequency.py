@@ -27,8 +27,7 @@ def axle_delays(model, speed: float) -> np.ndarray:
     speed = float(speed)
     if not np.isfinite(speed) or speed <= 0:
         raise ValueError(f"speed must be > 0 m/s (allowed (0, 100] m/s); got {speed}")
-    p = model.parameters
-    return np.array([0.0, p.s_2, p.s_3]) / speed
+    return np.array([0.0, model.values["s_2"], model.values["s_3"]]) / speed
 
 
 @dataclass(frozen=True)

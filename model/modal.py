@@ -138,7 +138,7 @@ def modes(model) -> ModalAnalysis:
     w2, phi = scipy.linalg.eigh(K, M)
     rigid = w2 < _RIGID_TOL * max(w2.max(), 1.0)
     w2 = np.where(rigid, 0.0, w2)
-    undamped_labels = tuple(_rigid_label(phi[:, i], dofs, model.parameters.s_ch) if rigid[i] else _label(phi[:, i], M, dofs) for i in range(n))
+    undamped_labels = tuple(_rigid_label(phi[:, i], dofs, model.values["s_ch"]) if rigid[i] else _label(phi[:, i], M, dofs) for i in range(n))
 
     lam, V = np.linalg.eig(model.A)
     # the 2·n_rigid eigenvalues closest to 0 belong to the rigid modes (a Jordan pair each)
@@ -167,7 +167,7 @@ def modes(model) -> ModalAnalysis:
         labels=tuple(_label(shapes[:, i], M, dofs) for i in range(shapes.shape[1])),
         real_eigenvalues=lam_real,
         real_labels=tuple(_label(V_real[:, i], M, dofs) for i in range(V_real.shape[1])),
-        rigid_body_labels=tuple(_rigid_label(phi[:, i], dofs, model.parameters.s_ch) for i in np.flatnonzero(rigid)),
+        rigid_body_labels=tuple(_rigid_label(phi[:, i], dofs, model.values["s_ch"]) for i in np.flatnonzero(rigid)),
         rigid_body_shapes=phi[:, rigid],
         undamped_frequency_hz=np.sqrt(w2) / (2 * np.pi),
         undamped_shapes=phi,

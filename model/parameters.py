@@ -122,6 +122,23 @@ def _check_value(spec: ParameterSpec, value: Any) -> float:
     return number
 
 
+def check_values(values: dict[str, float], variant: str | None = None) -> None:
+    """Validate a full ``{name: value}`` set, alone and in combination; ``ValueError`` names the culprit."""
+    for spec in PARAMETER_SPECS:
+        _check_value(spec, values[spec.name])
+    v = values
+    if not v["s_3"] > v["s_2"]:
+        raise ValueError(f"s_3 must be greater than s_2 (axle 3 behind axle 2); got s_2 = {v['s_2']:g} m, s_3 = {v['s_3']:g} m")
+    if not v["s_2"] > 0:
+        raise ValueError(f"s_2 must be > 0 m (behind the front axle); got {v['s_2']:g} m")
+    if abs(v["s_cm2"] - v["s_cm1"]) < 1e-3:
+        raise ValueError(
+            f"the cabin mounts s_cm1 and s_cm2 must be at least 1 mm apart; got s_cm1 = {v['s_cm1']:g} m, s_cm2 = {v['s_cm2']:g} m"
+        )
+    if variant == "10dof" and not v["m_Ls"] > 0:
+        raise ValueError(f"m_Ls must be > 0 kg for 10dof (the pivot body needs mass; allowed (0, 10000] kg); got {v['m_Ls']:g} kg")
+
+
 class _SpecNumber(param.Number):
     """A ``param.Number`` whose validation gives the project's ValueError text."""
 
@@ -184,18 +201,7 @@ class TruckParameters(param.Parameterized):
     # -- cross-parameter checks ---------------------------------------------
     def check(self, variant: str | None = None) -> None:
         """Raise ``ValueError`` for combinations the models cannot represent."""
-        for spec in PARAMETER_SPECS:
-            _check_value(spec, getattr(self, spec.name))
-        if not self.s_3 > self.s_2:
-            raise ValueError(f"s_3 must be greater than s_2 (axle 3 behind axle 2); got s_2 = {self.s_2:g} m, s_3 = {self.s_3:g} m")
-        if not self.s_2 > 0:
-            raise ValueError(f"s_2 must be > 0 m (behind the front axle); got {self.s_2:g} m")
-        if abs(self.s_cm2 - self.s_cm1) < 1e-3:
-            raise ValueError(
-                f"the cabin mounts s_cm1 and s_cm2 must be at least 1 mm apart; got s_cm1 = {self.s_cm1:g} m, s_cm2 = {self.s_cm2:g} m"
-            )
-        if variant == "10dof" and not self.m_Ls > 0:
-            raise ValueError(f"m_Ls must be > 0 kg for 10dof (the pivot body needs mass; allowed (0, 10000] kg); got {self.m_Ls:g} kg")
+        check_values(self.values(), variant)
 
     # -- the paper's derived distances (read-only, for teaching) -------------
     @property

@@ -12,6 +12,7 @@ import io
 import math
 import os
 from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Sequence
 
 import numpy as np
@@ -29,7 +30,12 @@ __all__ = [
 
 
 def axle_positions(parameters) -> np.ndarray:
-    """Axle positions s_1 = 0, s_2, s_3 (m behind the front axle)."""
+    """Axle positions s_1 = 0, s_2, s_3 (m behind the front axle).
+
+    ``parameters`` is a TruckParameters or a mapping of values (``model.values``).
+    """
+    if isinstance(parameters, Mapping):
+        return np.array([0.0, float(parameters["s_2"]), float(parameters["s_3"])])
     return np.array([0.0, float(parameters.s_2), float(parameters.s_3)])
 
 

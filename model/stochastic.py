@@ -443,7 +443,7 @@ def random_road_response(
     all_names = list(dict.fromkeys(names + _CORE))
     f = _integration_grid(model, v * lo, v * hi, n_points)
     H, channels = _channels(model, f, all_names)
-    positions = axle_positions(model.parameters)
+    positions = axle_positions(model.values)
     speeds = np.array([v])
     var, Hc, Gu = _band_variance(f, H, positions, speeds, road_class, lo, hi, channels)
     sigma = np.sqrt(var[0])
@@ -727,7 +727,7 @@ def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_tot
 def _random_sweep_variant(model, speeds, road_class, lo, hi, n_points, route_length, threshold) -> VariantSweep:
     f = _integration_grid(model, speeds[0] * lo, speeds[-1] * hi, n_points)
     H, channels = _channels(model, f, _CORE)
-    var, _, _ = _band_variance(f, H, axle_positions(model.parameters), speeds, road_class, lo, hi, channels)
+    var, _, _ = _band_variance(f, H, axle_positions(model.values), speeds, road_class, lo, hi, channels)
     sigma = np.sqrt(var)
     ch = {name: i for i, name in enumerate(channels)}
     static = static_axle_loads(model)
@@ -759,7 +759,7 @@ def _transfer(model, s: np.ndarray, names: Sequence[str]) -> np.ndarray:
 
 
 def _bump_sweep_variant(model, bump, speeds, dt, lead_s, settle_s, phase, threshold) -> VariantSweep:
-    positions = axle_positions(model.parameters)
+    positions = axle_positions(model.values)
     record = lead_s + (bump.length + positions[-1]) / speeds + settle_s
     n = scipy.fft.next_fast_len(int(math.ceil((record.max() + _WEIGHTING_PAD_S) / dt)), real=True)
     t = np.arange(n) * dt

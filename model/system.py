@@ -13,12 +13,13 @@ forces; it is an output feedthrough, never integrated.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import MappingProxyType
 import numpy as np
 import scipy.linalg
 
 from ._blas import single_blas_thread
 from .assembly import Matrices, assemble
-from .parameters import TruckParameters
+from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
 __all__ = ["TruckModel", "build_model", "OutputSet", "StaticEquilibrium"]
@@ -61,8 +62,9 @@ class TruckModel:
     Attributes
     ----------
     variant : str
-    parameters : TruckParameters
-        A private copy: changing the caller's object later does not change the model.
+    values : mapping
+        Read-only parameter values the model was built from (``parameters``
+        gives them as a fresh TruckParameters).
     dofs : tuple of str
     M, C, K : ndarray (n, n)
     K_u, C_u : ndarray (n, 3)
@@ -72,8 +74,8 @@ class TruckModel:
     outputs : OutputSet
     """
 
-    def __init__(self, parameters: TruckParameters, variant: Variant, matrices: Matrices):
-        self.parameters = parameters
+    def __init__(self, values: dict[str, float], variant: Variant, matrices: Matrices):
+        self.values = MappingProxyType(dict(values))
         self.variant = variant.name
         self.description = variant.description
         self.matrices = matrices
@@ -91,6 +93,11 @@ class TruckModel:
 
     def __repr__(self) -> str:
         return f"TruckModel({self.variant!r}, {self.n_dof} DOF, {len(self.outputs.names)} outputs)"
+
+    @property
+    def parameters(self) -> TruckParameters:
+        """The model's parameters (a fresh copy: changing it does not change the model)."""
+        return TruckParameters(**self.values)
 
     @property
     def n_states(self) -> int:
@@ -116,12 +123,12 @@ class TruckModel:
             unit = _DOF_UNITS.get(dof, "m")
             rate = "rad/s" if unit == "rad" else "m/s"
             acc = "rad/s²" if unit == "rad" else "m/s²"
-            add(dof, unit, f"{dof} displacement from static equilibrium", np.r_[eye[i], np.zeros(n)])
-            add(f"v_{dof}", rate, f"{dof} velocity", np.r_[np.zeros(n), eye[i]], Minv_C_u[i])
+            add(dof, unit, f"{dof} displacement from static equilibrium", np.concatenate([eye[i], np.zeros(n)]))
+            add(f"v_{dof}", rate, f"{dof} velocity", np.concatenate([np.zeros(n), eye[i]]), Minv_C_u[i])
             add(f"a_{dof}", acc, f"{dof} acceleration", A_low[i], B_low[i], Minv_C_u[i])
 
         # chassis motion at the axles and cabin mounts (the paper's x_ch1..3, x_chC1,2)
-        values = self.parameters.values()
+        values = self.values
         s_ch = values["s_ch"]
         for label, s in (("a1", 0.0), ("a2", values["s_2"]), ("a3", values["s_3"]), ("cm1", values["s_cm1"]), ("cm2", values["s_cm2"])):
             row = np.zeros(2 * n)
@@ -136,13 +143,13 @@ class TruckModel:
                 continue
             kind, _, number = label.rpartition(" ")
             name = f"{short[kind]}{number}" if kind in short else "d_" + label.replace(" ", "_")
-            add(name, "m", f"{label} extension (+ = rebound)", np.r_[J, np.zeros(n)])
+            add(name, "m", f"{label} extension (+ = rebound)", np.concatenate([J, np.zeros(n)]))
 
         # beam-end displacements (the paper's x_LLs1, x_LLs2)
         if "th_b" in dofs:
             for wheel in (2, 3):
                 J = self.matrices.deflections[f"leaf spring {wheel}"] + eye[dofs.index(f"z_w{wheel}")]
-                add(f"z_Ls{wheel}", "m", f"beam end over wheel {wheel}, displacement", np.r_[J, np.zeros(n)])
+                add(f"z_Ls{wheel}", "m", f"beam end over wheel {wheel}, displacement", np.concatenate([J, np.zeros(n)]))
 
         # dynamic tire force, + = more compression: k(u − z_w) + c(u̇ − ż_w)
         for axle, (J, k, c) in enumerate(self.matrices.tires):
@@ -151,7 +158,7 @@ class TruckModel:
                 f"F_t{axle + 1}",
                 "N",
                 f"dynamic tire force, axle {axle + 1} (+ = more compression)",
-                np.r_[-k * J, -c * J],
+                np.concatenate([-k * J, -c * J]),
                 k * e_u - c * (J @ Minv_C_u),
                 c * e_u,
             )
@@ -247,7 +254,7 @@ def build_model(parameters: TruckParameters | None = None, variant: str = "9dof"
     if variant not in VARIANTS:
         raise ValueError(f"unknown variant {variant!r}; choose one of {', '.join(VARIANT_NAMES)}")
     parameters = TruckParameters() if parameters is None else parameters
-    parameters.check(variant)
     values = parameters.values()
+    check_values(values, variant)
     spec = VARIANTS[variant]
-    return TruckModel(TruckParameters(**values), spec, assemble(spec.elements, spec.dofs, values))
+    return TruckModel(values, spec, assemble(spec.elements, spec.dofs, values))
