@@ -73,6 +73,8 @@ class Controls(pn.viewable.Viewer):
         self.distances = pn.pane.Markdown("", styles={"font-size": "9pt"}, margin=(0, 5))
         self.reset = pn.widgets.Button(label="Reset to defaults", color="warning", sizing_mode="stretch_width")
         self.reset.on_click(lambda *_: s.reset())
+        self.preset_note = pn.pane.Markdown(PRESETS[s.preset]["source"], styles={"font-size": "8.5pt"})
+        s.param.watch(lambda e: setattr(self.preset_note, "object", PRESETS[e.new]["source"]), "preset")
         s.param.watch(self._sync, "values")
         self._sync()
 
@@ -106,23 +108,28 @@ class Controls(pn.viewable.Viewer):
             pn.widgets.Select.from_param(s.param.variant_a, label="variant A (solid)"),
             pn.widgets.Select.from_param(s.param.variant_b, label="variant B (dashed)"),
             pn.widgets.Select.from_param(s.param.preset, label="preset"),
-            pn.pane.Markdown(PRESETS[s.preset]["source"], styles={"font-size": "8.5pt"}),
+            self.preset_note,
             self.reset,
             title="Compare", sizing_mode="stretch_width",
         )
+
+        def slider(name: str, label: str, step: float):
+            widget = pn.widgets.FloatSlider.from_param(s.param[name], label=label, step=step, sizing_mode="stretch_width")
+            return with_tooltip(widget, s.param[name].doc)
+
         road = pn.Card(
             pn.widgets.RadioButtonGroup.from_param(s.param.road, sizing_mode="stretch_width"),
-            pn.widgets.FloatSlider.from_param(s.param.speed, label="speed v [m/s]", step=0.1),
-            pn.widgets.FloatSlider.from_param(s.param.bump_height, label="bump height [m]", step=0.005),
-            pn.widgets.FloatSlider.from_param(s.param.ramp_length, label="ramp length [m]", step=0.05),
-            pn.widgets.FloatSlider.from_param(s.param.plateau_length, label="plateau length [m]", step=0.05),
-            pn.widgets.FloatSlider.from_param(s.param.start_time, label="axle 1 meets the bump at [s]", step=0.1),
+            slider("speed", "speed v [m/s]", 0.1),
+            slider("bump_height", "bump height [m]", 0.005),
+            slider("ramp_length", "ramp length [m]", 0.05),
+            slider("plateau_length", "plateau length [m]", 0.05),
+            slider("start_time", "axle 1 meets the bump at [s]", 0.1),
             pn.widgets.Select.from_param(s.param.road_class, label="ISO 8608 class"),
             pn.widgets.IntInput.from_param(s.param.road_seed, label="random seed"),
             title="Road and bump", sizing_mode="stretch_width",
         )
         sim = pn.Card(
-            pn.widgets.FloatSlider.from_param(s.param.duration, label="duration [s]", step=0.5),
+            slider("duration", "duration [s]", 0.5),
             pn.widgets.Select.from_param(s.param.dt, label="time step dt [s]"),
             pn.widgets.RadioButtonGroup.from_param(s.param.quantity, sizing_mode="stretch_width"),
             title="Simulation", sizing_mode="stretch_width",

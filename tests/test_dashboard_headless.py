@@ -135,6 +135,7 @@ def test_reset_and_presets(app):
     """A preset loads its values into the state, the model and the sliders; reset restores the defaults."""
     app.state.preset = "T810 empty (estimate)"
     assert app.state.result.parameters["m_ch"] == 1300.0
+    assert "empty" in app.controls.preset_note.object
     assert app.controls.widgets["m_ch"].value == 1300.0
     app.controls.widgets["k_s1"].value = 3e5
     app.state.variant_a = "10dof"  # rejected: m_Ls = 0
