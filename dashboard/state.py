@@ -291,7 +291,7 @@ def create_state(**params) -> SessionState:
     return SessionState(**params)
 
 
-def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 800) -> tuple[np.ndarray, np.ndarray]:
+def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tuple[np.ndarray, np.ndarray]:
     """Min-max decimation that keeps every peak: at most ``max_points`` samples.
 
     Each of max_points/2 buckets contributes its smallest and largest sample,

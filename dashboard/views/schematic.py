@@ -81,7 +81,7 @@ SIDE_OFFSET = 0.11  # spring and damper of one element side by side, ± this (m)
 FPS = 30  # frames per simulated second
 MAX_FRAMES = 900  # longer runs are strided
 PLAYER_INTERVAL_MS = 33  # ≥ 30 frames/s on screen
-N_ROAD_SAMPLES = 48  # road points per frame over the drawn s range (~0.18 m apart)
+N_ROAD_SAMPLES = 32  # road points per frame over the drawn s range (~0.27 m apart; keeps an update < 300 KB)
 MODE_PHASES = 48  # frames per mode cycle
 MODE_AMPLITUDE = 0.15  # m: largest drawn displacement of a mode at magnification 1
 

@@ -279,15 +279,21 @@ def slider_latency_ms(page: Page, label_start: str, key: str, times: int, render
 
 def test_slider_changes_plots(page: Page, server):
     watch = PageWatch(page)
+    received: list[int] = []  # bytes of every websocket frame the page receives
+    page.on("websocket", lambda ws: ws.on("framereceived", lambda payload: received.append(len(payload))))
     open_dashboard(page, server.url)
     wait_server_idle(page)
     a0, b0 = checksum(page, "A z_ch"), checksum(page, "B z_ch")
     title = slider(page, "k_Ls").locator(".bk-slider-title")
     expect(title).to_have_text("k_Ls [N/m]: 400k")
 
+    received.clear()
     first = slider_latency_ms(page, "k_Ls", "ArrowRight", 1)
     expect(title).to_have_text("k_Ls [N/m]: 401k")  # one step of 1,000 N/m
     wait_server_idle(page)
+    update_bytes = sum(received)
+    print(f"\n[browser] one slider update sent {update_bytes / 1e3:.0f} KB to the page (the issue asks for <= ~300 KB)")
+    assert 0 < update_bytes <= 300_000, f"one update sent {update_bytes} bytes: traces must travel decimated"
     b1 = checksum(page, "B z_ch")
     again = slider_latency_ms(page, "k_Ls", "ArrowRight", 2)
     expect(title).to_have_text("k_Ls [N/m]: 403k")
