@@ -29,7 +29,7 @@ from model import (
     simulate,
     time_grid,
 )
-from model.comfort import apply_weighting, ride_comfort
+from model.comfort import MIN_SAMPLE_RATE_HZ, apply_weighting, ride_comfort
 from model.loads import static_axle_loads, tire_load_report
 from model.road import RoadCSV, load_road_csv
 from model.stochastic import speed_sweep
@@ -255,6 +255,10 @@ class SessionState(param.Parameterized):
     def comfort(self) -> dict:
         """Per variant: ISO 2631 seat metrics, the Wk-weighted seat trace and the tire-load report."""
         result = self.result
+        dt = float(result.t[1] - result.t[0])
+        if dt > 1 / MIN_SAMPLE_RATE_HZ:
+            raise ValueError(f"the ISO 2631 weightings need a time step dt of at most {1e3 / MIN_SAMPLE_RATE_HZ:g} ms "
+                             f"(sample rate >= {MIN_SAMPLE_RATE_HZ:g} Hz); this run has dt = {1e3 * dt:g} ms")
         key = ("comfort", self.exposure_hours)
         if key not in result.extras:
             out = {}

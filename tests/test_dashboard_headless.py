@@ -277,3 +277,11 @@ def test_hidden_tabs_redraw_when_shown(app):
     t, r = direct("9dof", k_Ls=8e5)
     assert_trace_matches(app.tire_loads.sources[("B", "F_t2")], t, r["F_t2"])
     assert not app.frequency.active and app.tire_loads.active
+
+
+def test_comfort_with_coarse_time_step_explains_itself(app):
+    """dt = 10 ms is too coarse for the ISO weightings: a plain message, no crash, plots kept."""
+    app.state.dt = 0.01
+    show(app, app.comfort)
+    assert "time step dt of at most 4 ms" in app.state.error
+    assert app.state.result.t[1] == pytest.approx(0.01)
