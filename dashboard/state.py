@@ -26,11 +26,12 @@ from model import (
     axle_positions,
     build_model,
     bump_inputs,
+    random_road_inputs,
     simulate,
     time_grid,
 )
 from model.comfort import MIN_SAMPLE_RATE_HZ, apply_weighting, ride_comfort
-from model.loads import static_axle_loads, tire_load_report
+from model.loads import StaticLoads, static_axle_loads, tire_load_report
 from model.road import RoadCSV, load_road_csv
 from model.stochastic import speed_sweep
 
@@ -52,7 +53,7 @@ class VariantResult:
     simulation: object
     frequency: object
     modes: object
-    static_tire_forces: np.ndarray | None
+    static_loads: StaticLoads  # 9dof-paper: taken from the coupled 9dof, with a note
 
 
 @dataclass
@@ -200,8 +201,6 @@ class SessionState(param.Parameterized):
             label = f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
             return bump_inputs(t, bump, self.speed, positions, self.start_time), profile, label
         if self.road == "ISO 8608 random":
-            from model.road import random_road_inputs
-
             u, s, z = random_road_inputs(t, self.road_class, self.speed, positions, seed=self.road_seed)
             lead = positions[-1]
             return u, (s - lead, z), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
@@ -236,11 +235,7 @@ class SessionState(param.Parameterized):
             model = build_model(parameters, name)
             sim = simulate(model, t, u)
             freq = model.frequency_response(FREQUENCIES_HZ, FREQUENCY_OUTPUTS, speed=self.speed)
-            try:
-                static = model.static_equilibrium().tire_forces
-            except ValueError:
-                static = None
-            variants[name] = VariantResult(name, model, sim, freq, model.modes(), static)
+            variants[name] = VariantResult(name, model, sim, freq, model.modes(), static_axle_loads(model))
             # every trace the views draw, in one matrix product
             prefix = QUANTITY_PREFIX[self.quantity]
             sim.prefetch([prefix + d for d in model.dofs] + ["a_z_s", "F_t1", "F_t2", "F_t3"])
@@ -249,7 +244,6 @@ class SessionState(param.Parameterized):
                 raise ArithmeticError(f"{name}: the response is not finite for these parameters")
         return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed),
                       label, profile, float(self.start_time))
-
 
     # -- comfort and loads (computed on demand: they are not needed for every slider move) --
     def comfort(self) -> dict:
@@ -264,12 +258,10 @@ class SessionState(param.Parameterized):
             out = {}
             for name, vr in result.variants.items():
                 a = vr.simulation["a_z_s"]
-                static = static_axle_loads(vr.model)
                 out[name] = {
                     "ride": ride_comfort(result.t, a, exposure_hours=self.exposure_hours),
-                    "a_wk": apply_weighting("Wk", a, 1.0 / float(result.t[1] - result.t[0])),
-                    "static": static,
-                    "tires": tire_load_report(vr.simulation, static),
+                    "a_wk": apply_weighting("Wk", a, 1.0 / dt),
+                    "tires": tire_load_report(vr.simulation, vr.static_loads),
                 }
             result.extras[key] = out
         return result.extras[key]

@@ -182,7 +182,7 @@ def test_tire_view_and_static_loads(app):
     t, r = direct("9dof")
     for axle in (1, 2, 3):
         assert_trace_matches(app.tire_loads.sources[("B", f"F_t{axle}")], t, r[f"F_t{axle}"])
-    static = app.state.result.b.static_tire_forces
+    static = app.state.result.b.static_loads.forces
     assert static[1] == pytest.approx(static[2], rel=1e-9)
     assert "kN" in app.tire_loads.table.object
 

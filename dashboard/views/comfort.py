@@ -96,7 +96,7 @@ class ComfortView(TabView):
                 self.sources[(slot, "a_wk")].data = dict(x=x, y=y)
                 sim = vr.simulation
                 for axle in (1, 2, 3):
-                    total = (c["static"].forces[axle - 1] + sim[f"F_t{axle}"]) / 1e3
+                    total = (vr.static_loads.forces[axle - 1] + sim[f"F_t{axle}"]) / 1e3
                     x, y = decimate_minmax(result.t, total)
                     self.sources[(slot, f"F{axle}")].data = dict(x=x, y=y)
                 dlc = ", ".join(f"{d:.2f}" for d in tires.dlc)
@@ -109,7 +109,7 @@ class ComfortView(TabView):
                 )
             notes = "".join(
                 f"<li><b>{html.escape(vr.variant)}</b>: {html.escape(comfort[vr.variant]['tires'].message)}"
-                + (f" {html.escape(comfort[vr.variant]['static'].note)}" if comfort[vr.variant]["static"].note else "") + "</li>"
+                + (f" {html.escape(vr.static_loads.note)}" if vr.static_loads.note else "") + "</li>"
                 for vr in result.variants.values()
             )
             self.metrics.object = (

@@ -59,20 +59,19 @@ class TireLoadsView(TabView):
                 src.data = dict(x=x, y=y)
             for slot, vr in slots.items():
                 sim = vr.simulation
-                static = vr.static_tire_forces
+                static = vr.static_loads.forces
                 cells = []
                 for axle in (1, 2, 3):
                     F = sim[f"F_t{axle}"]
                     rms = float(np.sqrt(np.mean(F**2)))
-                    st = f"{static[axle - 1] / 1e3:.1f}" if static is not None else "n/a"
-                    cells.append(f"<td>{st}</td><td>{rms / 1e3:.2f}</td><td>{F.min() / 1e3:.2f} / {F.max() / 1e3:.2f}</td>")
+                    cells.append(f"<td>{static[axle - 1] / 1e3:.1f}</td><td>{rms / 1e3:.2f}</td><td>{F.min() / 1e3:.2f} / {F.max() / 1e3:.2f}</td>")
                 d23 = float(np.sqrt(np.mean((sim["F_t2"] - sim["F_t3"]) ** 2)))
                 rows.append(f"<tr><th>{slot}: {vr.variant}</th>{''.join(cells)}<td>{d23 / 1e3:.2f}</td></tr>")
             head = "".join(f"<th>static {a} [kN]</th><th>r.m.s. dyn. {a} [kN]</th><th>min / max dyn. {a} [kN]</th>" for a in (1, 2, 3))
             self.table.object = (
                 "<table class='loads'><tr><th></th>" + head + "<th>r.m.s. F_t2 − F_t3 [kN]</th></tr>" + "".join(rows) + "</table>"
-                "<p style='font-size:9pt'>Static loads from gravity through the model's static equilibrium "
-                "(9dof-paper has none: its chassis rests on axle 1 alone).</p>"
+                "<p style='font-size:9pt'>Static loads from gravity through the model's static equilibrium. "
+                + " ".join(vr.static_loads.note for vr in result.variants.values() if vr.static_loads.note) + "</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
 
