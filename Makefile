@@ -46,7 +46,7 @@ bench: env
 	$(PY) benchmarks/bench_dashboard.py
 
 screenshot: test-env chromium
-	$(PY) -m pytest -q tests/browser -k screenshot
+	SCREENSHOT_PATH=$(CURDIR)/assets/screenshot.png $(PY) -m pytest -q tests/browser -k screenshot
 
 clean:
 	rm -rf $(VENV) .pytest_cache

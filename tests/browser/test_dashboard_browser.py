@@ -15,7 +15,9 @@ Run: ``.venv/bin/python -m pytest -q -p no:cacheprovider tests/browser -s``
 
 from __future__ import annotations
 
+import os
 import re
+import tempfile
 import time
 from pathlib import Path
 from urllib.parse import urlparse
@@ -26,7 +28,8 @@ from playwright.sync_api import Page, expect
 pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 
 ROOT = Path(__file__).resolve().parents[2]
-SCREENSHOT = ROOT / "assets" / "screenshot.png"
+# `make screenshot` refreshes the README's picture; a plain test run writes beside the test log
+SCREENSHOT = Path(os.environ.get("SCREENSHOT_PATH", str(Path(tempfile.gettempdir()) / "tandem-ride-screenshot.png")))
 LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1", "[::1]"}
 TIMEOUT_MS = 30_000
 
