@@ -28,6 +28,7 @@ __all__ = [
     "Tire",
     "Element",
     "BODIES",
+    "position",
 ]
 
 #: Rigid bodies that carry points: (vertical DOF, pitch DOF, CG parameter).
@@ -37,13 +38,13 @@ BODIES: dict[str, tuple[str, str, str]] = {
 }
 
 
-def _position(at: str, values: Mapping[str, float]) -> float:
+def position(at: str, values: Mapping[str, float]) -> float:
     """A longitudinal position: a parameter name, 's_1' (the front axle) or 's_p' (the bogie pivot)."""
     if at == "s_1":
         return 0.0
     if at == "s_p":
         return 0.5 * (values["s_2"] + values["s_3"])
-    return values[at]
+    return float(values[at])
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,7 @@ class BodyPoint:
         z, th, cg = BODIES[self.body]
         out = np.zeros(len(index))
         out[index[z]] = 1.0
-        out[index[th]] = values[cg] - _position(self.at, values)
+        out[index[th]] = values[cg] - position(self.at, values)
         return out
 
 

@@ -36,7 +36,8 @@ import panel as pn
 from bokeh.models import ColumnDataSource, DataRange1d, Label
 from bokeh.plotting import figure
 
-from model.elements import BODIES, BeamEnd, BodyPoint, Dof, Ground, Mass, SpringDamper, Tire
+from model.elements import BODIES, BeamEnd, BodyPoint, Dof, Ground, Mass, SpringDamper, Tire, position
+from model.road import axle_positions
 from model.variants import VARIANTS, Variant
 
 __all__ = [
@@ -128,15 +129,6 @@ _RIGID = {
 #: Longitudinal position parameter of DOFs that are points (wheels, seat, pivot body).
 _DOF_POSITION = {"z_w1": "s_1", "z_w2": "s_2", "z_w3": "s_3", "z_s": "s_seat", "z_b": "s_p", "z_ch": "s_ch", "z_c": "s_c"}
 _ROAD_COLUMNS = ("u1", "u2", "u3")
-
-
-def _pos(at: str, values: Mapping[str, float]) -> float:
-    """A longitudinal position by parameter name; 's_1' is the front axle, 's_p' the bogie pivot."""
-    if at == "s_1":
-        return 0.0
-    if at == "s_p":
-        return 0.5 * (values["s_2"] + values["s_3"])
-    return float(values[at])
 
 
 def _is_angle(name: str) -> bool:
@@ -273,12 +265,12 @@ class _Builder:
     # positions and vertical spans of kinematic points
     def s_of(self, point) -> float | None:
         if isinstance(point, BodyPoint):
-            return _pos(point.at, self.values)
+            return position(point.at, self.values)
         if isinstance(point, BeamEnd):
-            s_p = _pos("s_p", self.values)
+            s_p = position("s_p", self.values)
             return s_p - point.sign * 0.5 * (self.values["s_3"] - self.values["s_2"])
         if isinstance(point, Dof) and point.name in _DOF_POSITION:
-            return _pos(_DOF_POSITION[point.name], self.values)
+            return position(_DOF_POSITION[point.name], self.values)
         return None
 
     def span_of(self, point) -> tuple[float, float] | None:
@@ -376,7 +368,7 @@ def drawing(values, variant, road_samples: int = 0) -> Drawing:
         road = [(s, ROAD_Y, b.unit(n + 3 + j), 0.0) for j, s in enumerate(road_s)]
     else:
         road_s = np.zeros(0)
-        axles = sorted((_pos(f"s_{i + 1}", values), n + i) for i in range(3))
+        axles = sorted((position(f"s_{i + 1}", values), n + i) for i in range(3))
         road = [(s_lo, ROAD_Y, b.unit(axles[0][1]), 0.0)]
         road += [(s, ROAD_Y, b.unit(col), 0.0) for s, col in axles]
         road += [(s_hi, ROAD_Y, b.unit(axles[-1][1]), 0.0)]
@@ -423,7 +415,7 @@ def drawing(values, variant, road_samples: int = 0) -> Drawing:
         front, rear = ends[+1], ends[-1]
         b.add("beam", "beam", [(b.s_of(front), BEAM_Y, b.point_row(front), 0.0), (b.s_of(rear), BEAM_Y, b.point_row(rear), 0.0)])
         pivot = front.pivot
-        s_p = _pos("s_p", values)
+        s_p = position("s_p", values)
         prow = b.point_row(pivot)
         if isinstance(pivot, BodyPoint):  # bracket hanging from the body
             lo = _RIGID[pivot.body][2][0] if pivot.body in _RIGID else 1.0
@@ -459,7 +451,7 @@ def drawing(values, variant, road_samples: int = 0) -> Drawing:
         if not isinstance(element, Tire):
             continue
         s = b.s_of(element.wheel)
-        s = _pos(f"s_{element.road + 1}", values) if s is None else s
+        s = position(f"s_{element.road + 1}", values) if s is None else s
         contact = (ROAD_Y, b.unit(n + element.road))
         _spring_damper(b, f"tire {element.road + 1}", element.k, element.c, s, contact, (WHEEL_Y, b.point_row(element.wheel)), "tires")
 
@@ -497,7 +489,7 @@ def road_profile(result) -> tuple[np.ndarray, np.ndarray] | None:
         return None
     t, u = np.asarray(result.t, dtype=float), np.asarray(result.u, dtype=float)
     pick = np.unique(np.linspace(0, t.size - 1, min(t.size, 2000)).astype(int))
-    positions = np.array([0.0, result.parameters["s_2"], result.parameters["s_3"]])
+    positions = axle_positions(result.parameters)
     predicted = np.column_stack([np.interp(result.speed * t[pick] - p, s, z) for p in positions])
     scale = max(float(np.ptp(u)) if u.size else 0.0, float(np.ptp(z)))
     if not np.all(np.isfinite(u[pick])) or np.max(np.abs(predicted - u[pick])) > 1e-4 + 0.02 * scale:
