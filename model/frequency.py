@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ._blas import single_blas_thread
+from ._checks import in_range
 
 import numpy as np
 
@@ -24,9 +25,7 @@ _MAX_EIGVEC_COND = 1e8
 
 def axle_delays(model, speed: float) -> np.ndarray:
     """Time for the road to travel from axle 1 to axles 1, 2, 3 at ``speed`` (s)."""
-    speed = float(speed)
-    if not np.isfinite(speed) or speed <= 0:
-        raise ValueError(f"speed must be > 0 m/s (allowed (0, 100] m/s); got {speed}")
+    speed = in_range(speed, "speed", "m/s", 100.0)
     return np.array([0.0, model.values["s_2"], model.values["s_3"]]) / speed
 
 

@@ -17,6 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
+from ._checks import in_range
+
 __all__ = [
     "Bump",
     "bump_profile",
@@ -40,12 +42,7 @@ def axle_positions(parameters) -> np.ndarray:
 
 
 def _positive(name: str, value: float, hi: float, unit: str, allow_zero: bool = False) -> float:
-    value = float(value)
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0) and value <= hi
-    if not ok:
-        left = "[0" if allow_zero else "(0"
-        raise ValueError(f"{name} must be in {left}, {hi:g}] {unit}; got {value}")
-    return value
+    return in_range(value, name, unit, hi, allow_zero)
 
 
 def time_grid(duration: float, dt: float) -> np.ndarray:

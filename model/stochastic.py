@@ -32,6 +32,7 @@ from typing import Sequence
 import numpy as np
 import scipy.fft
 
+from ._checks import in_range
 from .comfort import COMFORT_BANDS, comfort_class, weighting_gain, weighting_response
 from .frequency import frequency_response
 from .loads import StaticLoads, static_axle_loads
@@ -84,13 +85,7 @@ _WEIGHTING_PAD_S = 20.0
 
 
 def _speed(value, name: str = "speed") -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in (0, 100] m/s; got {value!r}") from None
-    if not (math.isfinite(v) and 0 < v <= 100):
-        raise ValueError(f"{name} must be in (0, 100] m/s; got {value!r}")
-    return v
+    return in_range(value, name, "m/s", 100.0)
 
 
 def _speeds(values) -> np.ndarray:
@@ -123,23 +118,11 @@ def _n_points(value) -> int:
 
 
 def _positive(value, name: str, unit: str, hi: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in (0, {hi:g}] {unit}; got {value!r}") from None
-    if not (math.isfinite(x) and 0 < x <= hi):
-        raise ValueError(f"{name} must be in (0, {hi:g}] {unit}; got {value!r}")
-    return x
+    return in_range(value, name, unit, hi)
 
 
 def _nonnegative(value, name: str, unit: str, hi: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in [0, {hi:g}] {unit}; got {value!r}") from None
-    if not (math.isfinite(x) and 0 <= x <= hi):
-        raise ValueError(f"{name} must be in [0, {hi:g}] {unit}; got {value!r}")
-    return x
+    return in_range(value, name, unit, hi, allow_zero=True)
 
 
 # ---------------------------------------------------------------------------
