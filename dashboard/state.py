@@ -238,9 +238,9 @@ class SessionState(param.Parameterized):
             variants[name] = VariantResult(name, model, sim, freq, model.modes(), static_axle_loads(model))
             # every trace the views draw, in one matrix product
             prefix = QUANTITY_PREFIX[self.quantity]
-            sim.prefetch([prefix + d for d in model.dofs] + ["a_z_s", "F_t1", "F_t2", "F_t3"])
-            check = sim.outputs(["z_ch", "a_z_s", "F_t1", "F_t2", "F_t3"])
-            if not np.all(np.isfinite(check)) or not np.all(np.isfinite(freq.combined)):
+            drawn = [prefix + d for d in model.dofs] + ["a_z_s", "F_t1", "F_t2", "F_t3"]
+            sim.prefetch(drawn)
+            if not all(np.all(np.isfinite(sim[n])) for n in drawn) or not np.all(np.isfinite(freq.combined)):
                 raise ArithmeticError(f"{name}: the response is not finite for these parameters")
         return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed),
                       label, profile, float(self.start_time))
