@@ -27,7 +27,7 @@ from scipy import signal
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from model import Bump, TruckParameters, axle_positions, build_model, bump_inputs, simulate, time_grid  # noqa: E402
+from model import Bump, TruckParameters, axle_positions, build_model, simulate, time_grid  # noqa: E402
 
 REPEATS = 15
 DURATION, DT, SPEED = 25.0, 1e-3, 5.0
@@ -56,7 +56,7 @@ def median_time(fn, repeats=REPEATS, keep_result=True):
 
 def bench(variant: str, base: TruckParameters):
     t = time_grid(DURATION, DT)
-    u = bump_inputs(t, Bump(), SPEED, axle_positions(base))
+    u = Bump(start=SPEED).inputs(t, SPEED, axle_positions(base))
     model = build_model(base, variant)
     n = model.n_states
     system = signal.StateSpace(model.A, model.B, np.eye(n), np.zeros((n, 3)))

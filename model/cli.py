@@ -11,7 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from .parameters import TruckParameters
-from .road import Bump, axle_positions, bump_inputs, load_road_csv, time_grid
+from .road import Bump, RandomRoad, axle_positions, load_road_csv, time_grid
 from .solver import simulate
 from .system import build_model
 from .variants import VARIANT_NAMES
@@ -45,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--plateau-length", type=float, default=1.0, help="m")
     sim.add_argument("--start-time", type=float, default=1.0, help="s, when axle 1 meets the bump")
     sim.add_argument("--road-csv", help="road file instead of the bump (time,u1,u2,u3 or distance,height)")
+    sim.add_argument("--iso-class", help="random ISO 8608 road of this class (A..H) instead of the bump")
+    sim.add_argument("--seed", type=int, default=1, help="random road: seed of the profile")
     sim.add_argument("--duration", type=float, default=25.0, help="s")
     sim.add_argument("--dt", type=float, default=0.001, help="s")
     sim.add_argument("--outputs", help="comma-separated output names (default: all)")
@@ -56,17 +58,23 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _road(args, t):
+    """The road object the arguments describe (one of model.road's kinds)."""
+    if args.road_csv and args.iso_class:
+        raise ValueError("give either --road-csv or --iso-class, not both")
+    if args.road_csv:
+        return load_road_csv(args.road_csv)
+    if args.iso_class:
+        # long enough for the whole run, with the rear axle on the profile at t = 0
+        return RandomRoad(args.iso_class, args.seed, length=args.speed * float(t[-1]) + 40.0)
+    return Bump(args.bump_height, args.ramp_length, args.plateau_length, start=args.speed * args.start_time)
+
+
 def _simulate(args) -> int:
     p = TruckParameters(**_parse_sets(args.set))
     m = build_model(p, args.variant)
     t = time_grid(args.duration, args.dt)
-    if args.road_csv:
-        road = load_road_csv(args.road_csv)
-        u = road.inputs(t, args.speed, axle_positions(p))
-    else:
-        bump = Bump(args.bump_height, args.ramp_length, args.plateau_length)
-        u = bump_inputs(t, bump, args.speed, axle_positions(p), args.start_time)
-    r = simulate(m, t, u)
+    r = simulate(m, t, _road(args, t).inputs(t, args.speed, axle_positions(p)))
     names = list(r) if not args.outputs else [n.strip() for n in args.outputs.split(",")]
     data = np.column_stack([t, r.outputs(names)])
     fh = sys.stdout if args.out == "-" else open(args.out, "w", newline="")
@@ -82,7 +90,7 @@ def _simulate(args) -> int:
             "variant": args.variant,
             "parameters": p.values(),
             "units": {"t": "s", **{n: r.units[n] for n in names}},
-            "road": {"csv": args.road_csv} if args.road_csv else {
+            "road": {"csv": args.road_csv} if args.road_csv else {"iso_class": args.iso_class, "seed": args.seed} if args.iso_class else {
                 "bump_height_m": args.bump_height, "ramp_length_m": args.ramp_length,
                 "plateau_length_m": args.plateau_length, "start_time_s": args.start_time,
             },

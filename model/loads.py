@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _checks
+
 __all__ = [
     "StaticLoads",
     "static_axle_loads",
@@ -89,9 +91,7 @@ def static_axle_loads(model) -> StaticLoads:
 
 def _static_array(static) -> np.ndarray:
     values = static.forces if isinstance(static, StaticLoads) else static
-    values = np.asarray(values, dtype=float)
-    if values.shape != (3,) or not np.all(np.isfinite(values)):
-        raise ValueError(f"static must be 3 finite static tire loads (N); got shape {values.shape}")
+    values = _checks.array(values, "static", "N", shape=(3,))
     if np.any(values <= 0):
         raise ValueError(
             f"static tire loads must be > 0 N (a tire with no static load is already off the ground); got {values}"
@@ -213,14 +213,8 @@ def tire_loads_from_signals(t, dynamic, static) -> TireLoadReport:
     TireLoadReport
         See its docstring for the exact definitions.
     """
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise ValueError("t must be a finite, strictly increasing 1-D array of at least 2 samples (s)")
-    F = np.asarray(dynamic, dtype=float)
-    if F.shape != (t.size, 3):
-        raise ValueError(f"dynamic must have shape (len(t), 3) = ({t.size}, 3); got {F.shape}")
-    if not np.all(np.isfinite(F)):
-        raise ValueError("dynamic tire loads must be finite (no NaN or inf)")
+    t = _checks.array(t, "t", "s", min_size=2, increasing=True)
+    F = _checks.array(dynamic, "dynamic", "N", ndim=2, shape=(t.size, 3))
     S = _static_array(static)
 
     total = S + F

@@ -1,8 +1,16 @@
-"""Road inputs: the paper's smooth bump, road profiles in distance, and CSV files.
+"""Roads: one object per kind, each knowing where its profile lies.
 
-Every builder returns u of shape (N, 3): the road height under axles 1, 2, 3
-(m, up positive) on a time grid t.  Axle i meets a feature at distance x
-from axle 1's start at t = x/v + s_i/v.
+Every road answers ``inputs(t, speed, positions)``: the road heights (N, 3)
+under axles 1, 2, 3 (m, up positive) on the time grid t, for a truck at
+``speed`` with axles at ``positions`` (s_i, m behind the front axle).
+
+Roads defined in distance (:class:`Bump`, :class:`RandomRoad`,
+:class:`ProfileRoad`) also answer ``height_at(x)`` and ``extent``.  Their
+distance x is measured so that **axle 1 is at x = v·t**; axle i, s_i behind
+it, is at v·t − s_i and so sees the same profile delayed by s_i/v.  That one
+rule is the whole road geometry: the solvers, the speed sweep and the side
+view all take it from here.  A :class:`TimeRoad` (time-history CSV) has heights
+per axle in time and no profile.
 """
 
 from __future__ import annotations
@@ -11,24 +19,47 @@ import csv
 import io
 import math
 import os
-from dataclasses import dataclass
 from collections.abc import Mapping
-from typing import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
-from ._checks import in_range
+from . import _checks
+from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, iso8608_profile
 
 __all__ = [
+    "Road",
+    "DistanceRoad",
     "Bump",
-    "bump_profile",
-    "bump_inputs",
-    "profile_inputs",
+    "RandomRoad",
+    "ProfileRoad",
+    "TimeRoad",
     "axle_positions",
-    "RoadCSV",
     "load_road_csv",
     "time_grid",
 ]
+
+
+@runtime_checkable
+class Road(Protocol):
+    """What every road answers."""
+
+    def inputs(self, t, speed: float, positions: Sequence[float]) -> np.ndarray:
+        """Road heights (N, 3) under axles 1..3 on the time grid t, m."""
+
+
+@runtime_checkable
+class DistanceRoad(Road, Protocol):
+    """A road defined in distance, x measured so that axle 1 is at v·t."""
+
+    @property
+    def extent(self) -> tuple[float, float]:
+        """(x_start, x_end): where the profile is not flat, m."""
+
+    def height_at(self, x) -> np.ndarray:
+        """Road height at distance(s) x, m."""
 
 
 def axle_positions(parameters) -> np.ndarray:
@@ -41,14 +72,10 @@ def axle_positions(parameters) -> np.ndarray:
     return np.array([0.0, float(parameters.s_2), float(parameters.s_3)])
 
 
-def _positive(name: str, value: float, hi: float, unit: str, allow_zero: bool = False) -> float:
-    return in_range(value, name, unit, hi, allow_zero)
-
-
 def time_grid(duration: float, dt: float) -> np.ndarray:
     """Uniform grid 0..duration with step dt (the last sample at or just below duration)."""
-    duration = _positive("duration", duration, 3600.0, "s")
-    dt = _positive("dt", dt, 0.1, "s")
+    duration = _checks.positive(duration, "duration", "s", 3600.0)
+    dt = _checks.positive(dt, "dt", "s", 0.1)
     n = int(math.floor(duration / dt + 1e-9)) + 1
     if n < 2:
         raise ValueError(f"duration ({duration} s) must be at least one time step dt ({dt} s)")
@@ -57,112 +84,213 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
     return np.arange(n) * dt
 
 
+def _positions(positions) -> np.ndarray:
+    return _checks.array(positions, "positions", "m", shape=(3,), low=0.0)
+
+
+def _distance_inputs(road, t, speed, positions) -> np.ndarray:
+    """Heights under the axles of a distance road: axle i at x = v·t − s_i."""
+    v = _checks.speed(speed)
+    x1 = v * np.asarray(t, dtype=float)
+    return np.column_stack([road.height_at(x1 - s) for s in _positions(positions)])
+
+
 @dataclass(frozen=True)
 class Bump:
-    """The paper's Fig 2 excitation: a smooth trapezoidal bump in distance.
+    """The paper's Fig 2 excitation: a smooth trapezoidal bump.
 
-    The ramps are half-cosines, so height and slope are continuous
-    (no slope jump at any of the four corners).
+    The ramps are half-cosines, so height and slope are continuous (no slope
+    jump at any of the four corners).  Axle 1 meets the bump at x = ``start``,
+    i.e. at t = start/v.
 
     Parameters
     ----------
     height : float
-        Plateau height, m (negative for a pothole).
+        Plateau height, m (negative for a pothole), in [-1, 1].
     ramp_length : float
         Length of each ramp, m.
     plateau_length : float
         Length of the flat top, m (0 for a cosine hump).
+    start : float
+        Where the bump begins, m (axle 1 is at x = v·t).
     """
 
     height: float = 0.1
     ramp_length: float = 1.0
     plateau_length: float = 1.0
+    start: float = 0.0
 
     def __post_init__(self):
-        if not math.isfinite(self.height) or abs(self.height) > 1.0:
-            raise ValueError(f"bump height must be in [-1, 1] m; got {self.height}")
-        _positive("ramp_length", self.ramp_length, 100.0, "m")
-        _positive("plateau_length", self.plateau_length, 1000.0, "m", allow_zero=True)
+        _checks.number(self.height, "bump height", "m", low=-1.0, high=1.0)
+        _checks.positive(self.ramp_length, "ramp_length", "m", 100.0)
+        _checks.nonnegative(self.plateau_length, "plateau_length", "m", 1000.0)
+        _checks.number(self.start, "start", "m", low=-1e7, high=1e7)
 
     @property
     def length(self) -> float:
+        """Ramps plus plateau, m."""
         return 2 * self.ramp_length + self.plateau_length
 
+    @property
+    def extent(self) -> tuple[float, float]:
+        return (self.start, self.start + self.length)
+
     def height_at(self, x) -> np.ndarray:
-        """Bump height at distance x (m) from its start."""
-        x = np.asarray(x, dtype=float)
+        """Bump height at distance x, m."""
+        x = np.asarray(x, dtype=float) - self.start
         L, P = self.ramp_length, self.plateau_length
         up = 0.5 * (1 - np.cos(np.pi * np.clip(x, 0, L) / L))
         down = 0.5 * (1 - np.cos(np.pi * np.clip(self.length - x, 0, L) / L))
         return self.height * np.where(x < L + 0.5 * P, up, down)
 
-
-def bump_profile(bump: Bump, x) -> np.ndarray:
-    """Height of ``bump`` at distance(s) x from its start (m)."""
-    return bump.height_at(x)
-
-
-def bump_inputs(t, bump: Bump, speed: float, positions: Sequence[float], start_time: float = 1.0) -> np.ndarray:
-    """Road heights under the three axles for a truck crossing ``bump``.
-
-    Axle 1 reaches the bump at ``start_time``; axle i at start_time + s_i/speed.
-
-    Returns
-    -------
-    ndarray (N, 3)
-    """
-    speed = _positive("speed", speed, 100.0, "m/s")
-    if not math.isfinite(start_time) or start_time < 0:
-        raise ValueError(f"start_time must be >= 0 s; got {start_time}")
-    t = np.asarray(t, dtype=float)
-    x1 = speed * (t - start_time)  # distance travelled past the bump start by axle 1
-    return np.column_stack([bump.height_at(x1 - s) for s in positions])
-
-
-def profile_inputs(t, s_profile, z_profile, speed: float, positions: Sequence[float], lead_in: float = 0.0) -> np.ndarray:
-    """Road heights under the axles for a profile z(s) in distance.
-
-    Axle 1 is at profile distance ``lead_in + speed·t``; axle i trails it by
-    s_i, so it sees the same profile delayed by s_i/v.  Outside the profile
-    the road is flat at its end heights.
-
-    Returns
-    -------
-    ndarray (N, 3)
-    """
-    speed = _positive("speed", speed, 100.0, "m/s")
-    s_profile = np.asarray(s_profile, dtype=float)
-    z_profile = np.asarray(z_profile, dtype=float)
-    if s_profile.ndim != 1 or s_profile.shape != z_profile.shape or s_profile.size < 2:
-        raise ValueError("the road profile needs matching 1-D distance and height arrays of at least 2 points")
-    if np.any(np.diff(s_profile) <= 0):
-        raise ValueError("the road profile distance must be strictly increasing")
-    if not (np.all(np.isfinite(s_profile)) and np.all(np.isfinite(z_profile))):
-        raise ValueError("the road profile must be finite (no NaN)")
-    x1 = lead_in + speed * np.asarray(t, dtype=float)
-    return np.column_stack([np.interp(x1 - s, s_profile, z_profile) for s in positions])
+    def inputs(self, t, speed: float, positions: Sequence[float]) -> np.ndarray:
+        """Heights under the axles: axle i meets the bump at t = (start + s_i)/v."""
+        return _distance_inputs(self, t, speed, positions)
 
 
 @dataclass(frozen=True)
-class RoadCSV:
-    """A road file: either time + three heights, or distance + one height."""
+class ProfileRoad:
+    """A measured profile z(x) (e.g. a distance CSV), linear between points, flat beyond its ends.
 
-    kind: str  # "time" or "distance"
-    x: np.ndarray  # time (s) or distance (m)
-    heights: np.ndarray  # (N, 3) for time files, (N,) for distance files
+    Parameters
+    ----------
+    x : array_like (n,)
+        Distance, m, strictly increasing (axle 1 is at x = v·t).
+    z : array_like (n,)
+        Height, m.
+    """
 
-    def inputs(self, t, speed: float | None = None, positions: Sequence[float] | None = None) -> np.ndarray:
-        """Road heights (N, 3) on grid t: interpolated (time files) or delayed per axle (distance files)."""
-        t = np.asarray(t, dtype=float)
-        if self.kind == "time":
-            return np.column_stack([np.interp(t, self.x, self.heights[:, i]) for i in range(3)])
-        if speed is None or positions is None:
-            raise ValueError("a distance-profile road needs the speed and axle positions")
-        return profile_inputs(t, self.x, self.heights, speed, positions)
+    x: np.ndarray
+    z: np.ndarray
+
+    def __post_init__(self):
+        x = _checks.array(self.x, "road profile distance", "m", min_size=2, increasing=True)
+        z = _checks.array(self.z, "road profile height", "m", shape=x.shape)
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "z", z)
 
     @property
-    def duration(self) -> float:
-        return float(self.x[-1] - self.x[0])
+    def extent(self) -> tuple[float, float]:
+        return (float(self.x[0]), float(self.x[-1]))
+
+    def height_at(self, x) -> np.ndarray:
+        return np.interp(np.asarray(x, dtype=float), self.x, self.z)
+
+    def inputs(self, t, speed: float, positions: Sequence[float]) -> np.ndarray:
+        return _distance_inputs(self, t, speed, positions)
+
+
+@dataclass(frozen=True)
+class RandomRoad:
+    """A random ISO 8608 road profile (one realization per seed).
+
+    The profile (:func:`model.roughness.iso8608_profile`, a sum of harmonics
+    with random phases) covers x in [start, start + length].  The default
+    ``start = -20 m`` puts every axle (s_i <= 15 m) on the profile at t = 0,
+    so axle i sees the same heights as axle 1, delayed by s_i/v.  The same
+    seed and length give the same road at every speed.
+
+    Spatial band: harmonics n_min <= n <= n_max cycles/m, by default ISO
+    8608's 0.011..2.83 cycles/m (wavelengths 91 m down to 0.35 m): at speed v
+    the temporal band v·n_min..v·n_max Hz that
+    :func:`model.stochastic.random_road_response` integrates over.
+
+    The run starts at static equilibrium on a road that is not flat: the
+    first seconds contain a start-up transient (discard them, e.g. with
+    ``ride_comfort(..., settle=...)``).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class ``"A"`` .. ``"H"``.
+    seed : int or None
+        Random phases; the same int gives the same road (None: fresh entropy).
+    length : float
+        Profile length, m.
+    dx : float
+        Profile step, m, below 1/(2·n_max) so the band lies under the
+        profile's Nyquist frequency (default 0.05 m: 7 points per shortest
+        wavelength).
+    n_min, n_max : float
+        Spatial band edges, cycles/m.
+    start : float
+        Where the profile begins, m.
+    """
+
+    road_class: str = "C"
+    seed: int | None = 1
+    length: float = 1000.0
+    dx: float = 0.05
+    n_min: float = ISO8608_N_MIN
+    n_max: float = ISO8608_N_MAX
+    start: float = -20.0
+
+    def __post_init__(self):
+        from .roughness import road_class as canonical_class
+
+        object.__setattr__(self, "road_class", canonical_class(self.road_class))
+        _checks.positive(self.length, "length", "m", 1e6)
+        lo, hi = _checks.band(self.n_min, self.n_max, allow_inf=False)
+        if not 0 < self.dx < 0.5 / hi:
+            raise ValueError(
+                f"dx must be in (0, {0.5 / hi:g}) m so that n_max = {hi:g} cycles/m lies below the "
+                f"profile's Nyquist frequency 1/(2·dx); got {self.dx!r}"
+            )
+        _checks.number(self.start, "start", "m", low=-1e6, high=1e6)
+
+    @cached_property
+    def profile(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, z): the profile's distance (from ``start``) and height, m."""
+        s, z = iso8608_profile(self.road_class, self.length, self.dx, seed=self.seed, n_min=self.n_min, n_max=self.n_max)
+        return s + self.start, z
+
+    @property
+    def extent(self) -> tuple[float, float]:
+        return (self.start, self.start + self.length)
+
+    def height_at(self, x) -> np.ndarray:
+        xs, z = self.profile
+        return np.interp(np.asarray(x, dtype=float), xs, z)
+
+    def inputs(self, t, speed: float, positions: Sequence[float]) -> np.ndarray:
+        """Heights under the axles; ValueError if the run drives off the profile."""
+        v = _checks.speed(speed)
+        t = np.asarray(t, dtype=float)
+        rear, lo, hi = float(np.max(_positions(positions))), self.start, self.start + self.length
+        need = (v * float(t.min()) - rear, v * float(t.max())) if t.size else (0.0, 0.0)
+        if need[0] < lo - 1e-9 or need[1] > hi + 1e-9:
+            raise ValueError(
+                f"the random road covers x = {lo:g}..{hi:g} m but this run needs x = {need[0]:.4g}..{need[1]:.4g} m "
+                f"(the rear axle at the start to axle 1 at the end): raise length or start earlier"
+            )
+        return _distance_inputs(self, t, v, positions)
+
+
+@dataclass(frozen=True)
+class TimeRoad:
+    """Road heights per axle in time (a time-history CSV): no profile, the same at every speed.
+
+    Parameters
+    ----------
+    t : array_like (n,)
+        Time, s, strictly increasing.
+    heights : array_like (n, 3)
+        Road height under axles 1, 2, 3, m; linear between samples, held beyond the ends.
+    """
+
+    t: np.ndarray
+    heights: np.ndarray
+
+    def __post_init__(self):
+        t = _checks.array(self.t, "road time", "s", min_size=2, increasing=True)
+        heights = _checks.array(self.heights, "road heights", "m", ndim=2, shape=(t.size, 3))
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "heights", heights)
+
+    def inputs(self, t, speed: float | None = None, positions: Sequence[float] | None = None) -> np.ndarray:
+        """Heights interpolated onto t (speed and positions are not needed)."""
+        t = np.asarray(t, dtype=float)
+        return np.column_stack([np.interp(t, self.t, self.heights[:, i]) for i in range(3)])
 
 
 def _is_number(text: str) -> bool:
@@ -173,7 +301,7 @@ def _is_number(text: str) -> bool:
         return False
 
 
-def load_road_csv(source) -> RoadCSV:
+def load_road_csv(source) -> "ProfileRoad | TimeRoad":
     """Read a road CSV (the paper's spreadsheet input).
 
     Accepted layouts, with an optional header row:
@@ -236,98 +364,5 @@ def load_road_csv(source) -> RoadCSV:
         raise ValueError("the road CSV needs at least 2 data rows")
     data = np.array([v for _, v in rows])
     if data.shape[1] == 4:
-        return RoadCSV("time", data[:, 0], data[:, 1:4])
-    return RoadCSV("distance", data[:, 0], data[:, 1])
-
-
-# ---------------------------------------------------------------------------
-# Random ISO 8608 road under the three axles (appended: stochastic analyses)
-# ---------------------------------------------------------------------------
-
-
-def random_road_inputs(
-    t,
-    road_class: str,
-    speed: float,
-    positions: Sequence[float],
-    seed=None,
-    dx_m: float = 0.05,
-    n_min: float | None = None,
-    n_max: float | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Road heights under the axles for a random ISO 8608 road.
-
-    One profile is generated by :func:`model.roughness.iso8608_profile`, long
-    enough for the rearmost axle to stay on it for the whole run, and fed to
-    :func:`profile_inputs` with ``lead_in = max(positions)``: at t = 0 the
-    rearmost axle is at the start of the profile and axle i sees the same
-    heights as axle 1, delayed by s_i/v.
-
-    Spatial band: harmonics n_min <= n <= n_max cycles/m, by default ISO
-    8608's 0.011..2.83 cycles/m (wavelengths about 91 m down to 0.35 m).
-    At speed v this is the temporal band v·n_min..v·n_max Hz, the band that
-    :func:`model.stochastic.random_road_response` integrates over, so the time
-    and frequency domains see the same road.  The profile is a sum of
-    harmonics of 1/length, so its lowest harmonic is at least 1/length.
-
-    The run starts at static equilibrium on a road that is not flat: the
-    first seconds contain a start-up transient (discard them, e.g. with
-    ``ride_comfort(..., settle_s=...)``).
-
-    Parameters
-    ----------
-    t : array_like (N,)
-        Time grid, s (increasing, starting at or after 0).
-    road_class : str
-        ISO 8608 class ``"A"`` .. ``"H"``.
-    speed : float
-        Vehicle speed, m/s, in (0, 100].
-    positions : sequence of float
-        Axle positions s_i (m behind the front axle), e.g. :func:`axle_positions`.
-    seed : int, numpy.random.Generator or None
-        Random phases; the same int gives the same road.
-    dx_m : float
-        Profile step, m, in (0, 1/(2·n_max)) so the band lies below the
-        profile's Nyquist frequency (default 0.05 m: 7 points per shortest
-        wavelength).
-    n_min, n_max : float, optional
-        Spatial band edges, cycles/m (defaults 0.011 and 2.83).
-
-    Returns
-    -------
-    u : ndarray (N, 3)
-        Road heights under axles 1..3, m.
-    s, z : ndarray
-        The profile: distance (m) from its start and height (m).
-    """
-    from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, iso8608_profile
-
-    speed = _positive("speed", speed, 100.0, "m/s")
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
-        raise ValueError("t must be a finite 1-D array of at least 2 samples")
-    if t[0] < 0 or np.any(np.diff(t) <= 0):
-        raise ValueError("t must be increasing and start at or after 0 s")
-    positions = np.asarray(positions, dtype=float)
-    if positions.shape != (3,) or not np.all(np.isfinite(positions)) or np.any(positions < 0):
-        raise ValueError("positions must be 3 finite axle positions >= 0 m (s_1 = 0, s_2, s_3)")
-    lo = ISO8608_N_MIN if n_min is None else float(n_min)
-    hi = ISO8608_N_MAX if n_max is None else float(n_max)
-    if not (math.isfinite(lo) and lo > 0):
-        raise ValueError(f"n_min must be finite and > 0 cycles/m; got {n_min}")
-    if not (math.isfinite(hi) and hi > lo):
-        raise ValueError(f"n_max must be finite and > n_min = {lo:g} cycles/m; got {n_max}")
-    dx = float(dx_m)
-    if not (math.isfinite(dx) and 0 < dx < 0.5 / hi):
-        raise ValueError(
-            f"dx_m must be in (0, {0.5 / hi:g}) m so that n_max = {hi:g} cycles/m lies below the "
-            f"profile's Nyquist frequency 1/(2·dx_m); got {dx_m}"
-        )
-    lead = float(positions.max())
-    # a few steps of margin so interpolation never reaches the flat extension
-    length = lead + speed * float(t[-1]) + 4.0 * dx
-    s, z = iso8608_profile(road_class, length, dx, seed=seed, n_min=lo, n_max=hi)
-    return profile_inputs(t, s, z, speed, positions, lead_in=lead), s, z
-
-
-__all__ += ["random_road_inputs"]
+        return TimeRoad(data[:, 0], data[:, 1:4])
+    return ProfileRoad(data[:, 0], data[:, 1])

@@ -20,12 +20,15 @@ import math
 
 import numpy as np
 
+from . import _checks
+
 __all__ = [
     "ISO8608_GD_N0",
     "N0",
     "WAVINESS",
     "ISO8608_N_MIN",
     "ISO8608_N_MAX",
+    "road_class",
     "road_psd",
     "temporal_road_psd",
     "road_velocity_psd",
@@ -49,31 +52,15 @@ ISO8608_GD_N0: dict[str, float] = {
 }
 
 
-def _gd_n0(road_class: str) -> float:
-    if isinstance(road_class, str):
-        key = road_class.strip().upper()
-        if key in ISO8608_GD_N0:
-            return ISO8608_GD_N0[key]
-    raise ValueError(f"road_class must be one of 'A'..'H' (case-insensitive), got {road_class!r}")
+def road_class(value) -> str:
+    """The canonical class letter of ``value`` ("c " -> "C"); ValueError for an unknown class."""
+    if isinstance(value, str) and value.strip().upper() in ISO8608_GD_N0:
+        return value.strip().upper()
+    raise ValueError(f"road_class must be one of 'A'..'H' (case-insensitive), got {value!r}")
 
 
-def _positive_number(value, arg: str, unit: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{arg} must be a finite number > 0 {unit}") from None
-    if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{arg} must be finite and > 0 {unit}, got {value!r}")
-    return v
-
-
-def _positive_array(values, arg: str, unit: str, allow_zero: bool = False) -> np.ndarray:
-    x = np.asarray(values, dtype=float)
-    bad = (x < 0) if allow_zero else (x <= 0)
-    if not np.all(np.isfinite(x)) or np.any(bad):
-        rel = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{arg} must be finite and {rel} {unit}")
-    return x
+def _gd_n0(value: str) -> float:
+    return ISO8608_GD_N0[road_class(value)]
 
 
 def road_psd(road_class: str, n) -> np.ndarray:
@@ -92,11 +79,11 @@ def road_psd(road_class: str, n) -> np.ndarray:
         Gd(n) in m^3, same shape as ``n``.
     """
     g0 = _gd_n0(road_class)
-    nn = _positive_array(n, "n", "cycles/m")
+    nn = _checks.array(n, "n", "cycles/m", ndim=None, low=0.0, low_open=True)
     return g0 * (nn / N0) ** (-WAVINESS)
 
 
-def temporal_road_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
+def temporal_road_psd(road_class: str, speed: float, f_hz) -> np.ndarray:
     """One-sided PSD of the road height seen at constant speed.
 
     With n = f / v, the temporal PSD is Gd(f / v) / v.
@@ -105,7 +92,7 @@ def temporal_road_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
     ----------
     road_class : str
         Class letter ``"A"`` .. ``"H"``.
-    speed_mps : float
+    speed : float
         Vehicle speed v (m/s), > 0.
     f_hz : array_like
         Temporal frequencies (Hz), finite and > 0.
@@ -115,12 +102,12 @@ def temporal_road_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
     numpy.ndarray
         Height PSD in m^2/Hz, same shape as ``f_hz``.
     """
-    v = _positive_number(speed_mps, "speed_mps", "m/s")
-    f = _positive_array(f_hz, "f_hz", "Hz")
+    v = _checks.positive(speed, "speed", "m/s")
+    f = _checks.array(f_hz, "f_hz", "Hz", ndim=None, low=0.0, low_open=True)
     return road_psd(road_class, f / v) / v
 
 
-def road_velocity_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
+def road_velocity_psd(road_class: str, speed: float, f_hz) -> np.ndarray:
     """One-sided PSD of the vertical road *velocity* input dz/dt.
 
     (2 pi f)^2 Gd(f/v) / v = (2 pi n0)^2 Gd(n0) v for w = 2: the velocity
@@ -132,7 +119,7 @@ def road_velocity_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
     ----------
     road_class : str
         Class letter ``"A"`` .. ``"H"``.
-    speed_mps : float
+    speed : float
         Vehicle speed v (m/s), > 0.
     f_hz : array_like
         Temporal frequencies (Hz), finite and >= 0.
@@ -143,8 +130,8 @@ def road_velocity_psd(road_class: str, speed_mps: float, f_hz) -> np.ndarray:
         Velocity PSD in (m/s)^2/Hz, same shape as ``f_hz``.
     """
     g0 = _gd_n0(road_class)
-    v = _positive_number(speed_mps, "speed_mps", "m/s")
-    f = _positive_array(f_hz, "f_hz", "Hz", allow_zero=True)
+    v = _checks.positive(speed, "speed", "m/s")
+    f = _checks.array(f_hz, "f_hz", "Hz", ndim=None, low=0.0)
     # Written in closed form: (2 pi f)^2 * Gd0 (f/(v n0))^-2 / v, f cancels.
     return np.full(f.shape, (2.0 * math.pi * N0) ** 2 * g0 * v)
 
@@ -169,20 +156,14 @@ def profile_rms(road_class: str, n_min: float, n_max: float) -> float:
         r.m.s. height (m).
     """
     g0 = _gd_n0(road_class)
-    lo = _positive_number(n_min, "n_min", "cycles/m")
-    try:
-        hi = float(n_max)
-    except (TypeError, ValueError):
-        raise ValueError("n_max must be a number > n_min (cycles/m) or inf") from None
-    if math.isnan(hi) or hi <= lo:
-        raise ValueError(f"n_max must be > n_min = {lo:g} cycles/m (inf allowed), got {n_max!r}")
+    lo, hi = _checks.band(n_min, n_max)
     return math.sqrt(g0 * N0**2 * (1.0 / lo - 1.0 / hi))
 
 
 def iso8608_profile(
     road_class: str,
-    length_m: float,
-    dx_m: float,
+    length: float,
+    dx: float,
     seed: int | np.random.Generator | None = None,
     n_min: float = ISO8608_N_MIN,
     n_max: float | None = None,
@@ -190,23 +171,23 @@ def iso8608_profile(
     """Random ISO 8608 road profile by the sum of harmonics.
 
     z(s) = sum_k sqrt(2 Gd(n_k) dn) cos(2 pi n_k s + phi_k), n_k = k dn,
-    dn = 1 / length_m, phases phi_k independent and uniform on [0, 2 pi),
+    dn = 1 / length, phases phi_k independent and uniform on [0, 2 pi),
     for every harmonic with n_min <= n_k <= n_max.  It is evaluated exactly by
-    one inverse real FFT over one period (length_m); the profile is
-    therefore periodic in length_m (z[-1] == z[0]), its one-sided PSD is
+    one inverse real FFT over one period (length); the profile is
+    therefore periodic in length (z[-1] == z[0]), its one-sided PSD is
     Gd(n) on the band and its mean is removed.  Wavelengths longer than the
-    profile cannot be represented, so the lowest harmonic is 1 / length_m.
+    profile cannot be represented, so the lowest harmonic is 1 / length.
 
     Parameters
     ----------
     road_class : str
         Class letter ``"A"`` .. ``"H"`` (case-insensitive).
-    length_m : float
+    length : float
         Profile length (m), > 0.
-    dx_m : float
-        Distance step (m), 0 < dx_m < length_m / 2.  If length_m is not a
+    dx : float
+        Distance step (m), 0 < dx < length / 2.  If length is not a
         whole number of steps, the step is shrunk to
-        length_m / round(length_m / dx_m) so the grid ends at length_m.
+        length / round(length / dx) so the grid ends at length.
     seed : int, numpy.random.Generator or None, optional
         Seed (int >= 0) or generator for the phases; the same int gives the
         same profile.  None draws fresh entropy.
@@ -222,7 +203,7 @@ def iso8608_profile(
     Returns
     -------
     s : numpy.ndarray
-        Distance grid from 0 to length_m inclusive (m).
+        Distance grid from 0 to length inclusive (m).
     z : numpy.ndarray
         Heights (m), zero mean.
 
@@ -230,21 +211,21 @@ def iso8608_profile(
     ------
     ValueError
         Bad class, length, step, band or seed, or a band containing no
-        harmonic of 1/length_m.
+        harmonic of 1/length.
     """
     g0 = _gd_n0(road_class)
-    length = _positive_number(length_m, "length_m", "m")
-    dx = _positive_number(dx_m, "dx_m", "m")
+    length = _checks.positive(length, "length", "m")
+    dx = _checks.positive(dx, "dx", "m")
     if dx >= length / 2.0:
-        raise ValueError(f"dx_m must be < length_m/2 = {length / 2.0:g} m, got {dx_m!r}")
+        raise ValueError(f"dx must be < length/2 = {length / 2.0:g} m, got {dx!r}")
     m = int(round(length / dx))          # samples per period
     dx = length / m                      # actual step
     nyquist = 1.0 / (2.0 * dx)
-    lo = _positive_number(n_min, "n_min", "cycles/m")
+    lo = _checks.positive(n_min, "n_min", "cycles/m")
     if n_max is None:
         hi = min(ISO8608_N_MAX, nyquist)
     else:
-        hi = _positive_number(n_max, "n_max", "cycles/m")
+        hi = _checks.positive(n_max, "n_max", "cycles/m")
         if hi > nyquist * (1.0 + 1e-12):
             raise ValueError(f"n_max must be <= 1/(2 dx) = {nyquist:g} cycles/m, got {n_max!r}")
     if hi <= lo:
@@ -264,7 +245,7 @@ def iso8608_profile(
     k_hi = min(math.floor(hi / dn + 1e-9), (m - 1) // 2)
     if k_hi < k_lo:
         raise ValueError(
-            f"no harmonic of 1/length_m = {dn:g} cycles/m lies in [n_min, n_max] = "
+            f"no harmonic of 1/length = {dn:g} cycles/m lies in [n_min, n_max] = "
             f"[{lo:g}, {hi:g}]: lengthen the profile or widen the band"
         )
     k = np.arange(k_lo, k_hi + 1)

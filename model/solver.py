@@ -11,35 +11,19 @@ rigid pitch mode of ``9dof-paper``) uses the compiled full-matrix recursion.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Iterator
-
 from dataclasses import dataclass
+from typing import Iterator
 
 import numpy as np
 
+from . import _checks
 from ._blas import single_blas_thread
 from ._kernels import matrix_recursion, modal_recursion
 from .system import TruckModel
 
-__all__ = ["simulate", "SimulationResult", "check_time_grid", "check_road_input"]
+__all__ = ["simulate", "SimulationResult", "check_road_input"]
 
 _MAX_EIGVEC_COND = 1e5
-
-
-def check_time_grid(t) -> tuple[np.ndarray, float]:
-    """Validate a uniform, increasing time grid; return it and its step."""
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise ValueError(f"t must be a 1-D array of at least 2 samples; got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("t must be finite (no NaN or inf)")
-    steps = np.diff(t)
-    dt = (t[-1] - t[0]) / (t.size - 1)
-    if not dt > 0 or np.any(steps <= 0):
-        raise ValueError("t must be strictly increasing")
-    if np.max(np.abs(steps - dt)) > 1e-6 * dt:
-        raise ValueError(f"t must be uniform: steps range from {steps.min():.6g} s to {steps.max():.6g} s")
-    return t, dt
 
 
 def check_road_input(u, n_samples: int) -> np.ndarray:
@@ -47,10 +31,7 @@ def check_road_input(u, n_samples: int) -> np.ndarray:
     u = np.asarray(u, dtype=float)
     if u.shape != (n_samples, 3):
         raise ValueError(f"u must have shape (len(t), 3) = ({n_samples}, 3): road height under axles 1..3; got {u.shape}")
-    if not np.all(np.isfinite(u)):
-        bad = np.argwhere(~np.isfinite(u))[0]
-        raise ValueError(f"u must be finite: u[{bad[0]}, {bad[1]}] is {u[tuple(bad)]}")
-    return u
+    return _checks.array(u, "u", "m", ndim=2)
 
 
 class SimulationResult(Mapping):
@@ -190,7 +171,7 @@ def simulate(model: TruckModel, t, u, x0=None) -> SimulationResult:
         Mapping of output name → (N,) array, e.g. ``r["z_ch"]``, ``r["a_z_s"]``,
         ``r["F_t2"]``.
     """
-    t, dt = check_time_grid(t)
+    t, dt = _checks.time_grid(t)
     u = check_road_input(u, t.size)
     n = model.n_states
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)

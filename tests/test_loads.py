@@ -13,7 +13,7 @@ import pytest
 
 from model import TruckParameters, build_model, simulate
 from model.loads import StaticLoads, static_axle_loads, tire_load_report, tire_loads_from_signals
-from model.road import Bump, axle_positions, bump_inputs, time_grid
+from model.road import Bump, axle_positions, time_grid
 
 G = 9.81
 
@@ -240,13 +240,13 @@ def test_big_bump_lifts_a_tire_small_bump_does_not(variant):
     pos = axle_positions(p)
     t = time_grid(6.0, 0.002)
 
-    small = simulate(m, t, bump_inputs(t, Bump(0.01, 1.0, 1.0), 5.0, pos, start_time=1.0))
+    small = simulate(m, t, Bump(0.01, 1.0, 1.0, start=5.0).inputs(t, 5.0, pos))
     rep = tire_load_report(small)
     assert rep.valid and np.all(rep.total_min > 0) and rep.any_liftoff_fraction == 0
     np.testing.assert_allclose(rep.static, static_axle_loads(m).forces)
     np.testing.assert_allclose(rep.dynamic_rms[1], np.sqrt(np.mean(small["F_t2"] ** 2)), rtol=1e-12)
 
-    big = simulate(m, t, bump_inputs(t, Bump(0.10, 0.4, 0.4), 15.0, pos, start_time=1.0))
+    big = simulate(m, t, Bump(0.10, 0.4, 0.4, start=15.0).inputs(t, 15.0, pos))
     rep = tire_load_report(big, static_axle_loads(m))
     assert not rep.valid and rep.any_liftoff_fraction > 0
     assert "validity" in rep.message
@@ -261,6 +261,6 @@ def test_report_for_9dof_paper_uses_coupled_statics():
     p = TruckParameters()
     m = build_model(p, "9dof-paper")
     t = time_grid(3.0, 0.004)
-    r = simulate(m, t, bump_inputs(t, Bump(0.01, 1.0, 1.0), 5.0, axle_positions(p)))
+    r = simulate(m, t, Bump(0.01, 1.0, 1.0, start=5.0).inputs(t, 5.0, axle_positions(p)))
     rep = tire_load_report(r)
     np.testing.assert_allclose(rep.static, static_axle_loads(build_model(p, "9dof")).forces)

@@ -17,7 +17,8 @@ from model import (
     TruckParameters,
     axle_positions,
     build_model,
-    bump_inputs,
+    ProfileRoad,
+    TimeRoad,
     load_road_csv,
     simulate,
     time_grid,
@@ -207,9 +208,9 @@ def test_axles_meet_bump_delayed():
     np.testing.assert_array_equal(pos, [0.0, 3.3, 4.9])
     v, t0 = 7.0, 0.8
     t = np.linspace(0, 4, 2001)
-    u = bump_inputs(t, Bump(), v, pos, start_time=t0)
+    u = Bump(start=v * t0).inputs(t, v, pos)
     for i, s in enumerate(pos):
-        shifted = bump_inputs(t + s / v, Bump(), v, pos, start_time=t0)
+        shifted = Bump(start=v * t0).inputs(t + s / v, v, pos)
         np.testing.assert_allclose(shifted[:, i], u[:, 0], rtol=0, atol=1e-12)
         onset = t[np.argmax(u[:, i] > 0)]
         assert onset == pytest.approx(t0 + s / v, abs=1.5 * (t[1] - t[0]))  # first sample past the start
@@ -235,8 +236,8 @@ def test_road_csv_time_layout(tmp_path):
     f = tmp_path / "road.csv"
     f.write_text("time_s,u1_m,u2_m,u3_m\n0,0,0,0\n1,0.1,0.02,-0.01\n2,0,0.05,0\n")
     road = load_road_csv(f)
-    assert road.kind == "time"
-    np.testing.assert_array_equal(road.x, [0, 1, 2])
+    assert isinstance(road, TimeRoad)
+    np.testing.assert_array_equal(road.t, [0, 1, 2])
     t = np.linspace(0, 2, 9)
     u = road.inputs(t)
     assert u.shape == (9, 3)
@@ -252,7 +253,7 @@ def test_road_csv_distance_layout(tmp_path):
     zs = 0.05 * np.sin(xs / 3.0)
     f.write_text("".join(f"{a:.6f},{b:.9f}\n" for a, b in zip(xs, zs)))
     road = load_road_csv(str(f))
-    assert road.kind == "distance"
+    assert isinstance(road, ProfileRoad)
     p = TruckParameters()
     v = 4.0
     t = np.linspace(0, 6, 601)
@@ -260,7 +261,7 @@ def test_road_csv_distance_layout(tmp_path):
     xs_r, zs_r = np.loadtxt(f, delimiter=",", unpack=True)
     for i, s in enumerate([0.0, p.s_2, p.s_3]):
         np.testing.assert_allclose(u[:, i], np.interp(v * t - s, xs_r, zs_r), rtol=0, atol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(TypeError):
         road.inputs(t)  # a distance profile needs the speed and axle positions
 
 
@@ -316,7 +317,7 @@ def test_cli_simulate_writes_csv_and_json(tmp_path):
     t = time_grid(3.0, 0.005)
     assert data.shape == (t.size, 1 + len(m.outputs.names))
     np.testing.assert_allclose(data[:, 0], t, atol=1e-9)
-    r = simulate(m, t, bump_inputs(t, Bump(), 6.0, axle_positions(p), 1.0))
+    r = simulate(m, t, Bump(start=6.0).inputs(t, 6.0, axle_positions(p)))
     for name in ("z_ch", "th_ch", "a_z_s", "F_t2", "u3"):
         j = rows[0].index(name)
         np.testing.assert_allclose(data[:, j], r[name], rtol=1e-8, atol=1e-9 * np.abs(r[name]).max())

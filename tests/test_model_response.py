@@ -8,13 +8,15 @@ the paper's Fig 6 decoupling argument.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import scipy.linalg
 from scipy import signal
 from scipy.integrate import solve_ivp
 
-from model import Bump, TruckParameters, axle_positions, bump_inputs, build_model, simulate, time_grid
+from model import Bump, TruckParameters, axle_positions, build_model, simulate, time_grid
 
 VARIANTS = ("8dof", "9dof-paper", "9dof", "10dof")
 DAMPERS = ("c_s1", "c_s2", "c_s3", "c_Ls", "c_piv", "c_p", "c_t1", "c_t2", "c_t3", "c_c1", "c_c2", "c_seat")
@@ -102,7 +104,7 @@ def _bump_energy_residual(m, dt, duration=4.0):
     p = m.parameters
     v = p.values()
     t = time_grid(duration, dt)
-    u = bump_inputs(t, Bump(), SPEED, axle_positions(p), start_time=0.5)
+    u = Bump(start=0.5 * SPEED).inputs(t, SPEED, axle_positions(p))
     r = simulate(m, t, u)
     q, qd = _q_qdot(m, r)
     K_s, C_s = m.K.copy(), m.C.copy()
@@ -264,7 +266,7 @@ def test_simulate_matches_lsim(variant, tire_damping):
     dt = 1e-3
     t = time_grid(6.0, dt)
     bump = Bump()
-    u = bump_inputs(t, bump, SPEED, axle_positions(p), start_time=0.5)
+    u = replace(bump, start=0.5 * SPEED).inputs(t, SPEED, axle_positions(p))
     sys = signal.StateSpace(m.A, m.B, np.eye(2 * n), np.zeros((2 * n, 3)))
     _, _, x_ref = signal.lsim(sys, u, t, X0=np.zeros(2 * n), interp=True)
     r = simulate(m, t, u)
@@ -301,7 +303,7 @@ def _split_response(variant, speed=SPEED, duration=25.0, **changes):
     p = params_for(variant, **changes)
     m = build_model(p, variant)
     t = time_grid(duration, 1e-3)
-    u = bump_inputs(t, Bump(), speed, axle_positions(p))
+    u = Bump(start=speed).inputs(t, speed, axle_positions(p))
     u1, u23 = u.copy(), u.copy()
     u1[:, 1:] = 0.0
     u23[:, 0] = 0.0
@@ -381,7 +383,7 @@ def test_10dof_bump_response_converges_to_9dof():
     """10dof bump responses (z_ch, th_ch, z_s, z_w2, F_t2) converge monotonically to 9dof as k_p grows."""
     p9 = TruckParameters(m_Ls=50.0)
     t = time_grid(10.0, 1e-3)
-    u = bump_inputs(t, Bump(), SPEED, axle_positions(p9))
+    u = Bump(start=SPEED).inputs(t, SPEED, axle_positions(p9))
     ref = simulate(build_model(p9, "9dof"), t, u)
     names = ("z_ch", "th_ch", "z_s", "z_w2", "F_t2", "a_z_s")
     errs = []
@@ -412,7 +414,7 @@ def test_stiff_link_exact_discretization_is_stable():
     np.testing.assert_allclose(x_ss[:n], np.linalg.solve(m.K, m.K_u @ np.ones(3)), rtol=1e-6, atol=1e-6)
 
     t = time_grid(25.0, dt)
-    u = bump_inputs(t, Bump(), SPEED, axle_positions(p))
+    u = Bump(start=SPEED).inputs(t, SPEED, axle_positions(p))
     r = simulate(m, t, u)
     assert np.all(np.isfinite(r.x))
     z = r["z_ch"]

@@ -118,8 +118,8 @@ def test_profile_grid_and_mean():
     assert s[0] == 0.0 and s[-1] == 200.0
     np.testing.assert_allclose(np.diff(s), 0.1, rtol=1e-12)
     assert abs(z.mean()) < 1e-15
-    assert z[0] == pytest.approx(z[-1], abs=1e-15)   # periodic over length_m
-    # A length that is not a whole number of steps: grid still ends at length_m.
+    assert z[0] == pytest.approx(z[-1], abs=1e-15)   # periodic over length
+    # A length that is not a whole number of steps: grid still ends at length.
     s2, _ = iso8608_profile("B", 100.0, 0.3, seed=3)
     assert s2[-1] == 100.0 and s2[1] == pytest.approx(100.0 / 333)
 
@@ -145,22 +145,22 @@ def test_seed_reproducibility_and_class_scaling():
     [
         (dict(road_class="Z"), "road_class"),
         (dict(road_class=3), "road_class"),
-        (dict(length_m=0.0), "length_m"),
-        (dict(length_m=-5.0), "length_m"),
-        (dict(length_m=np.nan), "length_m"),
-        (dict(dx_m=0.0), "dx_m"),
-        (dict(dx_m=60.0), "dx_m"),
+        (dict(length=0.0), "length"),
+        (dict(length=-5.0), "length"),
+        (dict(length=np.nan), "length"),
+        (dict(dx=0.0), "dx"),
+        (dict(dx=60.0), "dx"),
         (dict(n_min=0.0), "n_min"),
         (dict(n_max=0.005), "n_max"),
         (dict(n_max=20.0), "n_max"),        # above Nyquist 1/(2*0.05) = 10
         (dict(seed=-1), "seed"),
         (dict(seed="abc"), "seed"),
         (dict(seed=1.5), "seed"),
-        (dict(length_m=20.0, n_min=0.011, n_max=0.04), "no harmonic"),
+        (dict(length=20.0, n_min=0.011, n_max=0.04), "no harmonic"),
     ],
 )
 def test_profile_rejects_bad_input(kwargs, match):
-    args = dict(road_class="C", length_m=100.0, dx_m=0.05, seed=1)
+    args = dict(road_class="C", length=100.0, dx=0.05, seed=1)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         iso8608_profile(**args)
@@ -171,7 +171,7 @@ def test_psd_functions_reject_bad_input():
         road_psd("I", 0.1)
     with pytest.raises(ValueError, match="n must"):
         road_psd("A", [0.1, 0.0])
-    with pytest.raises(ValueError, match="speed_mps"):
+    with pytest.raises(ValueError, match="speed"):
         temporal_road_psd("A", 0.0, 1.0)
     with pytest.raises(ValueError, match="f_hz"):
         temporal_road_psd("A", 10.0, [-1.0])
