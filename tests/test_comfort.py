@@ -1,4 +1,4 @@
-"""Tests of model.comfort against ISO 2631-1 tables and closed forms."""
+"""Tests of model.weighting and model.comfort against ISO 2631-1 tables and closed forms."""
 
 from __future__ import annotations
 
@@ -15,11 +15,13 @@ from model.comfort import (
     EU_VDV_ACTION,
     EU_VDV_LIMIT,
     MSI_K_M,
-    WEIGHTINGS,
     RideComfort,
-    apply_weighting,
     comfort_class,
     ride_comfort,
+)
+from model.weighting import (
+    WEIGHTINGS,
+    apply_weighting,
     weighted_rms_from_psd,
     weighting_filter,
     weighting_gain,
@@ -217,8 +219,8 @@ def test_filter_rejects_bad_input():
 # ---------------------------------------------------------------------------
 
 
-def _sine_record(amp, f0, fs, settle_s, t_s):
-    n = int(round((settle_s + t_s) * fs))
+def _sine_record(amp, f0, fs, settle_time, t_s):
+    n = int(round((settle_time + t_s) * fs))
     t = np.arange(n) / fs
     return t, amp * np.sin(2 * np.pi * f0 * t)
 
@@ -231,9 +233,9 @@ def test_sine_4hz_aw_crest_vdv(fs):
     # sin^2 and sin^4 equal their continuous means 1/2 and 3/8.
     amp, f0, t_s = 1.3, 4.0, 60.0
     t, a = _sine_record(amp, f0, fs, 5.0, t_s)
-    r = ride_comfort(t, a, settle_s=5.0)
+    r = ride_comfort(t, a, settle_time=5.0)
     g = float(weighting_gain("Wk", f0))
-    assert r.duration_s == pytest.approx(t_s)
+    assert r.duration == pytest.approx(t_s)
     assert r.a_w == pytest.approx(g * amp / math.sqrt(2), rel=2e-3)
     # Sampling a 4 Hz peak at >= 250 Hz misses it by <= cos(2 pi 4/500) - 1 = 0.13 %.
     assert r.crest_factor == pytest.approx(math.sqrt(2), rel=2e-3)
@@ -260,7 +262,7 @@ def test_sine_02hz_msdv_and_aw():
     # 0.355 1/s, e^-21 left), then 300 s = 60 periods analysed.
     amp, f0, fs, t_s = 2.0, 0.2, 250.0, 300.0
     t, a = _sine_record(amp, f0, fs, 60.0, t_s)
-    r = ride_comfort(t, a, settle_s=60.0)
+    r = ride_comfort(t, a, settle_time=60.0)
     gf = float(weighting_gain("Wf", f0))
     gk = float(weighting_gain("Wk", f0))
     assert gk < 0.15  # Wk gives little weight at 0.2 Hz
@@ -284,17 +286,17 @@ def test_exposure_scaling_and_eu_values():
     fs, t_s, f0 = 250.0, 20.0, 4.0
     amp = 0.8 * math.sqrt(2) / float(weighting_gain("Wk", f0))
     t, a = _sine_record(amp, f0, fs, 5.0, t_s)
-    r8 = ride_comfort(t, a, settle_s=5.0)
+    r8 = ride_comfort(t, a, settle_time=5.0)
     assert r8.a_w == pytest.approx(0.8, rel=2e-3)
     assert r8.a8 == pytest.approx(r8.a_w)          # A(8) = a_w for 8 h
     assert r8.a8_exceeds_action and not r8.a8_exceeds_limit
     assert r8.a8_status == "above action value"
 
-    r2 = ride_comfort(t, a, exposure_hours=2.0, settle_s=5.0)
+    r2 = ride_comfort(t, a, exposure_hours=2.0, settle_time=5.0)
     assert r2.a8 == pytest.approx(r8.a_w * math.sqrt(2.0 / 8.0))   # 0.4 < 0.5
     assert not r2.a8_exceeds_action and r2.a8_status == "below action value"
 
-    r24 = ride_comfort(t, a, exposure_hours=24.0, settle_s=5.0)
+    r24 = ride_comfort(t, a, exposure_hours=24.0, settle_time=5.0)
     assert r24.a8 == pytest.approx(r8.a_w * math.sqrt(3.0))        # 1.39 > 1.15
     assert r24.a8_exceeds_limit and r24.a8_status == "above limit value"
 
@@ -314,13 +316,13 @@ def test_motion_sickness_incidence():
     assert MSI_K_M == pytest.approx(1.0 / 3.0)
     amp, f0, fs, t_s = 1.0, 0.2, 250.0, 100.0
     t, a = _sine_record(amp, f0, fs, 60.0, t_s)
-    r = ride_comfort(t, a, exposure_hours=1.0, settle_s=60.0)
+    r = ride_comfort(t, a, exposure_hours=1.0, settle_time=60.0)
     msdv_1h = float(weighting_gain("Wf", f0)) * amp / math.sqrt(2) * math.sqrt(3600.0)
     assert r.msdv_exposure == pytest.approx(msdv_1h, rel=3e-3)
     assert r.motion_sickness_incidence_pct == pytest.approx(msdv_1h / 3.0, rel=3e-3)
     assert r.motion_sickness_incidence_record_pct == pytest.approx(r.msdv / 3.0)
     # Clipped to 100 % for a violent long exposure.
-    big = ride_comfort(t, 20 * a, exposure_hours=24.0, settle_s=60.0)
+    big = ride_comfort(t, 20 * a, exposure_hours=24.0, settle_time=60.0)
     assert big.motion_sickness_incidence_pct == 100.0
 
 
@@ -402,8 +404,8 @@ def test_ride_comfort_rejects_bad_input():
         with pytest.raises(ValueError, match="exposure_hours"):
             ride_comfort(t, a, exposure_hours=bad)
     for bad in (-1.0, np.nan, 2.0):
-        with pytest.raises(ValueError, match="settle_s"):
-            ride_comfort(t, a, settle_s=bad)
+        with pytest.raises(ValueError, match="settle_time"):
+            ride_comfort(t, a, settle_time=bad)
 
 
 # ---------------------------------------------------------------------------
@@ -428,7 +430,7 @@ def test_weighted_rms_from_psd_sum_of_sines():
     fs, settle, t_s = 500.0, 10.0, 50.0
     t = np.arange(int((settle + t_s) * fs)) / fs
     a = sum(ai * np.sin(2 * np.pi * fi * t + fi) for fi, ai in SINES)
-    r = ride_comfort(t, a, settle_s=settle)
+    r = ride_comfort(t, a, settle_time=settle)
     assert r.a_w == pytest.approx(closed, rel=3e-3)
 
 
