@@ -1,6 +1,6 @@
 """Half-truck ride models of the Tatra T810: independent axles vs walking beam.
 
-Public API (see README and shared/design/MODEL.md)::
+Public API (see the README, "The model in five lines")::
 
     from model import TruckParameters, build_model, simulate
     p = TruckParameters(k_Ls=5e5)
@@ -8,25 +8,19 @@ Public API (see README and shared/design/MODEL.md)::
     r = simulate(m, t, u)             # r["z_ch"], r["a_z_s"], r["F_t2"], ...
 """
 
-from .comfort import COMFORT_BANDS, apply_weighting, comfort_class, ride_comfort, weighting_gain, weighting_response
+from .comfort import COMFORT_BANDS, comfort_class, ride_comfort
 from .frequency import FrequencyResponse, axle_delays, frequency_response
 from .loads import StaticLoads, TireLoadReport, static_axle_loads, tire_load_report, tire_loads_from_signals
 from .modal import ModalAnalysis, modes
 from .parameters import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
-from .road import Bump, RoadCSV, axle_positions, bump_inputs, load_road_csv, profile_inputs, random_road_inputs, time_grid
+from .road import Bump, DistanceRoad, ProfileRoad, RandomRoad, Road, TimeRoad, axle_positions, load_road_csv, time_grid
 from .roughness import ISO8608_GD_N0, iso8608_profile, road_psd
 from .solver import SimulationResult, simulate
-from .stochastic import (
-    SpeedLimit,
-    SpeedSweep,
-    StochasticResponse,
-    VariantSweep,
-    max_safe_speed,
-    random_road_response,
-    speed_sweep,
-)
+from .stochastic import StochasticResponse, random_road_response
+from .sweep import SpeedLimit, SpeedSweep, VariantSweep, max_safe_speed, speed_sweep
 from .system import TruckModel, build_model
 from .variants import VARIANT_NAMES, VARIANTS
+from .weighting import apply_weighting, weighting_gain, weighting_response
 
 __all__ = [
     # parameters and models
@@ -36,8 +30,8 @@ __all__ = [
     "simulate", "SimulationResult", "modes", "ModalAnalysis",
     "frequency_response", "FrequencyResponse", "axle_delays",
     # roads
-    "Bump", "bump_inputs", "profile_inputs", "axle_positions", "time_grid", "load_road_csv", "RoadCSV",
-    "random_road_inputs", "iso8608_profile", "road_psd", "ISO8608_GD_N0",
+    "Road", "DistanceRoad", "Bump", "RandomRoad", "ProfileRoad", "TimeRoad",
+    "axle_positions", "time_grid", "load_road_csv", "iso8608_profile", "road_psd", "ISO8608_GD_N0",
     # ride comfort, motion sickness and tire loads
     "ride_comfort", "weighting_gain", "weighting_response", "apply_weighting", "comfort_class", "COMFORT_BANDS",
     "static_axle_loads", "StaticLoads", "tire_load_report", "tire_loads_from_signals", "TireLoadReport",

@@ -2,30 +2,34 @@
 
     Y(jω) = [C_y (jωI − A)⁻¹ B + D_y + jω E_y] U(jω)
 
-Vectorized over the frequency grid through the eigen-decomposition of A
-(1,000 frequencies in about a millisecond); a defective A (the rigid mode of
-``9dof-paper``) falls back to one batched linear solve.  For a truck at
-speed v over a single road profile, axle i sees the profile delayed by
-s_i/v, so the combined response is Σ_i H_i(jω)·exp(−jω s_i/v).
+Vectorized over the frequency grid through the model's cached
+eigen-decomposition of A (1,000 frequencies in about a millisecond); a
+defective A (the rigid mode of ``9dof-paper``) falls back to one batched
+linear solve.  For a truck at speed v over a single road profile, axle i sees
+the profile delayed by s_i/v, so the combined response is
+Σ_i H_i(jω)·exp(−jω s_i/v).
+
+:func:`transfer` is the one evaluation of the transfer matrix, at any complex
+s: :func:`frequency_response` uses s = j2πf, the bump speed sweep
+(:mod:`model.sweep`) s = σ + j2πf.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-from ._blas import single_blas_thread
-from ._checks import in_range
+from typing import Sequence
 
 import numpy as np
 
-__all__ = ["FrequencyResponse", "frequency_response", "axle_delays"]
+from . import _checks
+from ._blas import single_blas_thread
 
-_MAX_EIGVEC_COND = 1e8
+__all__ = ["FrequencyResponse", "frequency_response", "transfer", "delayed_sum", "axle_delays"]
 
 
 def axle_delays(model, speed: float) -> np.ndarray:
     """Time for the road to travel from axle 1 to axles 1, 2, 3 at ``speed`` (s)."""
-    speed = in_range(speed, "speed", "m/s", 100.0)
+    speed = _checks.speed(speed)
     return np.array([0.0, model.values["s_2"], model.values["s_3"]]) / speed
 
 
@@ -76,13 +80,57 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(ph) if unwrap else ph)
 
 
-def _check_frequencies(f_hz) -> np.ndarray:
-    f = np.atleast_1d(np.asarray(f_hz, dtype=float))
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError("f_hz must be a non-empty 1-D array of frequencies in Hz")
-    if not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise ValueError("f_hz must be finite and > 0 Hz (a rigid-body mode makes 0 Hz singular)")
-    return f
+@single_blas_thread
+def transfer(model, s, outputs: Sequence[str]) -> np.ndarray:
+    """Transfer matrix H(s) = C_y (sI − A)⁻¹ B + D_y + s E_y at complex ``s``.
+
+    Parameters
+    ----------
+    model : TruckModel
+    s : array_like (n_s,), complex
+        Laplace variable, 1/s (s = j2πf for the frequency response); must not
+        be an eigenvalue of A.
+    outputs : sequence of str
+        Output names (see ``model.outputs.names``).
+
+    Returns
+    -------
+    ndarray (n_s, n_out, 3), complex
+        Response of each output to each road input.
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=complex))
+    out = model.outputs
+    idx = out.index(outputs)
+    Cy, Dy, Ey = out.C[idx], out.D[idx], out.E[idx]
+    eig = model.eigen
+    if not eig.defective:
+        # H(s) = (C_y V) · diag(1/(s − λ)) · (V⁻¹ B)
+        H = np.einsum("on,fn,nr->for", Cy @ eig.vectors, 1.0 / (s[:, None] - eig.values[None, :]), eig.modal_inputs, optimize=True)
+    else:  # V is not invertible (Jordan block): solve (sI − A) X = B at every s
+        n = model.n_states
+        X = np.linalg.solve(s[:, None, None] * np.eye(n) - model.A, np.broadcast_to(model.B, (s.size, n, 3)))
+        H = np.einsum("on,fnr->for", Cy, X)
+    return H + Dy[None] + s[:, None, None] * Ey[None]
+
+
+def delayed_sum(H: np.ndarray, s: np.ndarray, delays: np.ndarray) -> np.ndarray:
+    """Single-profile response Σ_i H_i(s)·exp(−s τ_i): axle i sees the road τ_i after axle 1.
+
+    Parameters
+    ----------
+    H : ndarray (n_f, n_out, 3)
+        Transfer matrix at ``s`` (:func:`transfer`).
+    s : ndarray (n_f,), complex
+        Laplace variable, 1/s.
+    delays : ndarray (..., 3)
+        Axle delays τ_i, s (e.g. :func:`axle_delays`, or one row per speed).
+
+    Returns
+    -------
+    ndarray (..., n_f, n_out), complex
+    """
+    phase = np.exp(-s[:, None] * delays[..., None, :])  # (..., n_f, 3)
+    return np.einsum("for,...fr->...fo", H, phase, optimize=True)
 
 
 @single_blas_thread
@@ -93,7 +141,7 @@ def frequency_response(model, f_hz, outputs=None, speed: float | None = None) ->
     ----------
     model : TruckModel
     f_hz : array_like
-        Frequencies in Hz, > 0.
+        Frequencies in Hz, > 0 (a rigid-body mode makes 0 Hz singular).
     outputs : sequence of str, optional
         Output names (see ``model.outputs.names``).
     speed : float, optional
@@ -103,27 +151,11 @@ def frequency_response(model, f_hz, outputs=None, speed: float | None = None) ->
     -------
     FrequencyResponse
     """
-    f = _check_frequencies(f_hz)
-    out = model.outputs
-    names = tuple(out.names if outputs is None else outputs)
-    idx = out.index(names)
-    Cy, Dy, Ey = out.C[idx], out.D[idx], out.E[idx]
+    f = _checks.frequencies(f_hz)
+    names = tuple(model.outputs.names if outputs is None else outputs)
     s = 2j * np.pi * f
+    H = transfer(model, s, names)
 
-    lam, V = np.linalg.eig(model.A)
-    if np.linalg.cond(V) < _MAX_EIGVEC_COND:
-        left = Cy @ V  # (n_out, n)
-        right = np.linalg.solve(V, model.B)  # (n, 3)
-        # H[f] = left · diag(1/(s − λ)) · right
-        H = np.einsum("on,fn,nr->for", left, 1.0 / (s[:, None] - lam[None, :]), right, optimize=True)
-    else:
-        n = model.n_states
-        X = np.linalg.solve(s[:, None, None] * np.eye(n) - model.A, np.broadcast_to(model.B, (f.size, n, 3)))
-        H = np.einsum("on,fnr->for", Cy, X)
-    H = H + Dy[None] + s[:, None, None] * Ey[None]
-
-    combined = None
-    if speed is not None:
-        delays = axle_delays(model, speed)
-        combined = np.einsum("for,fr->fo", H, np.exp(-s[:, None] * delays[None, :]))
-    return FrequencyResponse(f, names, H, combined, None if speed is None else float(speed), {n: out.units[n] for n in names})
+    combined = None if speed is None else delayed_sum(H, s, axle_delays(model, speed))
+    units = model.outputs.units
+    return FrequencyResponse(f, names, H, combined, None if speed is None else float(speed), {n: units[n] for n in names})

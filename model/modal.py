@@ -1,6 +1,7 @@
 """Natural frequencies, damping ratios and mode shapes.
 
-Damped modes come from the eigenvalues λ of the state matrix A (frequency
+Damped modes come from the eigenvalues λ of the state matrix A (the model's
+cached :attr:`~model.system.TruckModel.eigen`; frequency
 |λ|/2π and damping ratio −Re λ/|λ|, as MATLAB's ``damp``); undamped modes
 from the generalized eigenproblem K φ = ω² M φ.  Zero-frequency (rigid-body)
 modes, such as the free chassis pitch of ``9dof-paper``, are detected from
@@ -15,6 +16,7 @@ import numpy as np
 import scipy.linalg
 
 from ._blas import single_blas_thread
+from .system import eigen_decomposition
 
 __all__ = ["ModalAnalysis", "modes", "DOF_LABELS", "dominant_dof"]
 
@@ -140,12 +142,14 @@ def modes(model) -> ModalAnalysis:
     w2 = np.where(rigid, 0.0, w2)
     undamped_labels = tuple(_rigid_label(phi[:, i], dofs, model.values["s_ch"]) if rigid[i] else _label(phi[:, i], M, dofs) for i in range(n))
 
-    lam, V = np.linalg.eig(model.A)
+    # the model's one cached decomposition of A (read-only: indexed, never sorted in place);
+    # anything else with M, K, A and dofs (e.g. a hand-assembled quarter car) is decomposed here
+    eig = model.eigen if hasattr(model, "eigen") else eigen_decomposition(model.A)
     # the 2·n_rigid eigenvalues closest to 0 belong to the rigid modes (a Jordan pair each)
     n_rigid = int(rigid.sum())
-    order = np.argsort(np.abs(lam))
+    order = np.argsort(np.abs(eig.values))
     flexible = np.sort(order[2 * n_rigid :])
-    lam, V = lam[flexible], V[:n, flexible]
+    lam, V = eig.values[flexible], eig.vectors[:n, flexible]
 
     osc = lam.imag > 1e-9 * np.abs(lam).max()
     real = np.abs(lam.imag) <= 1e-9 * np.abs(lam).max()

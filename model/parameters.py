@@ -50,7 +50,7 @@ class ParameterSpec:
 _P = ParameterSpec
 _POS = dict(lower_open=True)
 
-#: Every parameter of MODEL.md, in the groups an engineer thinks in.
+#: Every parameter of the model (README, "Parameters"), in the groups an engineer thinks in.
 PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
     # masses and inertias
     _P("m_ch", 5550.0, "kg", "m_ch", "chassis (sprung) mass, one side", "Masses and inertias", (0, 1e5), **_POS, softbounds=(500, 15000)),

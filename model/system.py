@@ -13,7 +13,9 @@ forces; it is an output feedthrough, never integrated.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from types import MappingProxyType
+
 import numpy as np
 import scipy.linalg
 
@@ -22,9 +24,12 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "OutputSet", "StaticEquilibrium"]
+__all__ = ["TruckModel", "build_model", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
+
+#: Eigenvector matrices at least this ill-conditioned count as defective.
+MAX_EIGVEC_COND = 1e8
 
 
 @dataclass(frozen=True)
@@ -45,6 +50,65 @@ class OutputSet:
             return np.array([lookup[n] for n in names], dtype=int)
         except KeyError as err:
             raise ValueError(f"unknown output {err.args[0]!r}; known outputs: {', '.join(self.names)}") from None
+
+
+@dataclass(frozen=True, eq=False)
+class EigenDecomposition:
+    """The eigen-decomposition A = V diag(λ) V⁻¹ of a model's state matrix.
+
+    All arrays are read-only: one decomposition is shared by every analysis
+    of the model (modes, frequency responses, integration grids).
+
+    Attributes
+    ----------
+    values : ndarray (n_states,), complex
+        Eigenvalues λ, in LAPACK's order (conjugate pairs adjacent), 1/s.
+    vectors : ndarray (n_states, n_states), complex
+        Right eigenvectors V (columns, unit norm).
+    condition : float
+        Condition number of V.
+    defective : bool
+        ``condition >= 1e8``: A is (nearly) defective, e.g. the Jordan pair of
+        the rigid chassis pitch of ``9dof-paper``, and V cannot be inverted
+        accurately.
+    modal_inputs : ndarray (n_states, 3), complex, or None
+        V⁻¹ B, the road inputs in modal coordinates; None when ``defective``
+        (or when no B was given).
+    """
+
+    values: np.ndarray
+    vectors: np.ndarray
+    condition: float
+    defective: bool
+    modal_inputs: np.ndarray | None
+
+
+@single_blas_thread
+def eigen_decomposition(A: np.ndarray, B: np.ndarray | None = None) -> EigenDecomposition:
+    """Eigenvalues and eigenvectors of a state matrix, and V⁻¹ B when V is well conditioned.
+
+    Use a model's cached :attr:`TruckModel.eigen` rather than calling this again.
+
+    Parameters
+    ----------
+    A : ndarray (n, n)
+        State matrix.
+    B : ndarray (n, m), optional
+        Input matrix; without it ``modal_inputs`` is None.
+
+    Returns
+    -------
+    EigenDecomposition
+        With read-only arrays.
+    """
+    lam, V = np.linalg.eig(A)
+    cond = float(np.linalg.cond(V))
+    defective = not cond < MAX_EIGVEC_COND
+    modal_inputs = None if defective or B is None else np.linalg.solve(V, B)
+    for a in (lam, V, modal_inputs):
+        if a is not None:
+            a.flags.writeable = False  # shared by every caller: nobody may sort it in place
+    return EigenDecomposition(lam, V, cond, defective, modal_inputs)
 
 
 @dataclass(frozen=True)
@@ -174,6 +238,12 @@ class TruckModel:
             np.array([r[4] for r in rows]),
             np.array([r[5] for r in rows]),
         )
+
+    # -- eigen-decomposition ---------------------------------------------------
+    @cached_property
+    def eigen(self) -> EigenDecomposition:
+        """The eigen-decomposition of A, computed once per model (A never changes)."""
+        return eigen_decomposition(self.A, self.B)
 
     # -- discretization --------------------------------------------------------
     @single_blas_thread

@@ -1,7 +1,7 @@
 """Physics tests of the assembled matrices, the statics and the modes.
 
 Every expected value is computed here, independently of the model code:
-hand-written energies of MODEL.md, closed-form quarter-car results, a rigid
+hand-written energies of the README's conventions, closed-form quarter-car results, a rigid
 beam on series springs solved by hand, and eigenvalues of the state matrix
 recomputed with numpy.
 """
@@ -20,7 +20,7 @@ from model.elements import Dof, Ground, Mass, SpringDamper, Tire
 from model.modal import modes as modal_modes
 
 VARIANTS = ("8dof", "9dof-paper", "9dof", "10dof")
-g = 9.81  # m/s², the value MODEL.md's gravity loads are meant to use
+g = 9.81  # m/s², the value the model's gravity loads use (model.assembly.GRAVITY)
 
 
 def params_for(variant: str, **changes) -> TruckParameters:
@@ -44,7 +44,7 @@ ODD = dict(
 
 
 # ---------------------------------------------------------------------------
-# hand-written energies (MODEL.md conventions), one function per variant
+# hand-written energies (README, "Conventions"), one function per variant
 # ---------------------------------------------------------------------------
 def _hand_energies(p: dict, variant: str):
     """Return functions T(q̇), V(q), D(q̇) with the road at rest (u = 0), and the gravity potential."""
@@ -172,7 +172,7 @@ def test_stiffness_singular_only_for_paper_tandem(variant):
 
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_matrices_match_hand_written_energies(variant):
-    """M, K, C equal the Hessians of the kinetic, potential and dissipation energies written from MODEL.md."""
+    """M, K, C equal the Hessians of the kinetic, potential and dissipation energies written from the README's conventions."""
     p = TruckParameters(**ODD)
     m = build_model(p, variant)
     names, T, V, D, Vg = _hand_energies(p.values(), variant)
@@ -426,7 +426,7 @@ def test_8dof_wheel_hop_with_pinned_chassis():
 
 
 def test_8dof_default_frequencies_in_documented_band():
-    """8dof default modes: eight oscillatory modes between about 1.3 and 8.4 Hz (MODEL.md)."""
+    """8dof default modes: eight oscillatory modes between about 1.3 and 8.4 Hz (README, "Parameters")."""
     md = build_model(TruckParameters(), "8dof").modes()
     f = md.frequency_hz
     print("8dof modes [Hz]:", np.round(f, 3))

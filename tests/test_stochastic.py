@@ -1,4 +1,4 @@
-"""Tests of model.stochastic (random-road response, speed sweeps) and road.random_road_inputs.
+"""Tests of model.stochastic (random-road response), model.sweep (speed sweeps) and road.RandomRoad.
 
 The frequency-domain results are checked against independent computations:
 closed forms of the ISO 8608 PSD, brute-force integrals on dense uniform grids,
@@ -8,6 +8,7 @@ weighted by the causal ISO 2631 filters of model.comfort.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -16,16 +17,12 @@ import pytest
 from scipy.integrate import trapezoid
 
 from model import TruckParameters, build_model, simulate
-from model.comfort import ride_comfort, weighting_gain
-from model.road import Bump, axle_positions, bump_inputs, random_road_inputs, time_grid
+from model.comfort import ride_comfort
+from model.road import Bump, ProfileRoad, RandomRoad, TimeRoad, axle_positions, time_grid
 from model.roughness import ISO8608_GD_N0, N0, profile_rms, temporal_road_psd
-from model.stochastic import (
-    StochasticResponse,
-    SpeedSweep,
-    max_safe_speed,
-    random_road_response,
-    speed_sweep,
-)
+from model.stochastic import StochasticResponse, random_road_response
+from model.sweep import SpeedSweep, max_safe_speed, speed_sweep
+from model.weighting import weighting_gain
 
 P = TruckParameters()
 
@@ -36,33 +33,40 @@ def models():
 
 
 # ---------------------------------------------------------------------------
-# random_road_inputs
+# RandomRoad
 # ---------------------------------------------------------------------------
 
 
-def test_random_road_inputs_delays_and_band():
+def _random_road(road_class, seed, v, t, pos, dx=0.05):
+    """The road that just covers the run: axle 3 at the profile start at t = 0, a few steps spare at the end."""
+    return RandomRoad(road_class, seed=seed, length=pos[2] + v * t[-1] + 4 * dx, dx=dx, start=-pos[2])
+
+
+def test_random_road_delays_and_band():
     v, dt = 12.0, 0.005
     t = time_grid(40.0, dt)
     pos = axle_positions(P)
-    u, s, z = random_road_inputs(t, "D", v, pos, seed=7)
+    road = _random_road("D", 7, v, t, pos)
+    u = road.inputs(t, v, pos)
+    x, z = road.profile
     assert u.shape == (t.size, 3)
-    assert s[-1] >= v * t[-1] + pos[2]  # axle 3 covers the whole run on the profile
-    # axle i is at profile distance s_3 − s_i + v t: axle 3 starts at the profile start
+    assert x[-1] - x[0] >= v * t[-1] + pos[2]  # axle 3 covers the whole run on the profile
+    # axle i is at x = v t − s_i: axle 3 starts at the profile start
     for i in range(3):
-        np.testing.assert_allclose(u[:, i], np.interp(pos[2] - pos[i] + v * t, s, z), atol=1e-15)
+        np.testing.assert_allclose(u[:, i], np.interp(v * t - pos[i], x, z), atol=1e-15)
     assert u[0, 2] == pytest.approx(z[0])
     # the same seed gives the same road; the band is ISO 8608's 0.011..2.83 cycles/m
-    np.testing.assert_array_equal(random_road_inputs(t, "D", v, pos, seed=7)[0], u)
-    dn = 1.0 / s[-1]
+    np.testing.assert_array_equal(_random_road("D", 7, v, t, pos).inputs(t, v, pos), u)
+    dn = 1.0 / (x[-1] - x[0])
     k = np.arange(math.ceil(0.011 / dn), math.floor(2.83 / dn) + 1)
     discrete_var = np.sum(ISO8608_GD_N0["D"] * (k * dn / N0) ** -2 * dn)  # Σ A_k²/2 over the harmonics
     assert np.var(z[:-1]) == pytest.approx(discrete_var, rel=1e-9)
-    with pytest.raises(ValueError, match="dx_m"):
-        random_road_inputs(t, "C", v, pos, dx_m=0.2)  # Nyquist 2.5 < 2.83 cycles/m
+    with pytest.raises(ValueError, match="dx"):
+        RandomRoad("C", dx=0.2)  # Nyquist 2.5 < 2.83 cycles/m
     with pytest.raises(ValueError, match="speed"):
-        random_road_inputs(t, "C", 0.0, pos)
+        road.inputs(t, 0.0, pos)
     with pytest.raises(ValueError, match="road_class"):
-        random_road_inputs(t, "Z", v, pos)
+        RandomRoad("Z")
 
 
 # ---------------------------------------------------------------------------
@@ -184,18 +188,18 @@ def test_frequency_domain_matches_long_simulation(variant, changes):
     m = build_model(p, variant)
     v, dt, settle = 15.0, 0.004, 20.0
     t = time_grid(1000.0, dt)  # 15 km of class C road
-    u, _, _ = random_road_inputs(t, "C", v, axle_positions(p), seed=11)
+    u = _random_road("C", 11, v, t, axle_positions(p)).inputs(t, v, axle_positions(p))
     r = simulate(m, t, u)
     fd = random_road_response(m, "C", v, outputs=["z_ch", "a_z_s", "F_t2"])
     k = int(round(settle / dt))  # drop the start-up transient (the run starts at rest on an uneven road)
     for name in ("z_ch", "a_z_s", "F_t2"):
         td = math.sqrt(np.mean(r[name][k:] ** 2))
         assert td == pytest.approx(fd.rms[name], rel=0.02), name
-    rc = ride_comfort(t, r["a_z_s"], settle_s=settle)
+    rc = ride_comfort(t, r["a_z_s"], settle_time=settle)
     assert rc.a_w == pytest.approx(fd.a_w, rel=0.02)
     # Gaussian stationary response: VDV = a_w (3T)^¼, MSDV = a_wf √T
-    assert rc.vdv == pytest.approx(fd.vdv(rc.duration_s), rel=0.03)
-    assert rc.msdv == pytest.approx(fd.msdv(rc.duration_s), rel=0.03)
+    assert rc.vdv == pytest.approx(fd.vdv(rc.duration), rel=0.03)
+    assert rc.msdv == pytest.approx(fd.msdv(rc.duration), rel=0.03)
 
 
 # ---------------------------------------------------------------------------
@@ -205,7 +209,7 @@ def test_frequency_domain_matches_long_simulation(variant, changes):
 
 def test_random_sweep_equals_single_speed_response(models):
     speeds = np.linspace(4.0, 28.0, 13)  # contains 16 m/s
-    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C", route_length_m=5000.0)
+    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C", route_length=5000.0)
     assert isinstance(sw, SpeedSweep) and sw.kind == "random road"
     j = int(np.flatnonzero(np.isclose(speeds, 16.0))[0])
     for variant in ("8dof", "9dof"):
@@ -255,6 +259,7 @@ def test_fifty_speed_sweep_timing():
     t0 = time.perf_counter()
     bw = speed_sweep(P, ("8dof", "9dof"), speeds, Bump(0.05, 0.5, 0.5))
     print(f"50-speed bump sweep, 8dof + 9dof: {1e3 * (time.perf_counter() - t0):.0f} ms")
+    assert bw.kind == "profile"
     for s in (sw, bw):
         for variant in s.variants:
             res = s[variant]
@@ -266,8 +271,16 @@ def test_fifty_speed_sweep_timing():
 def _td_bump(p, variant, bump, v, record, dt=0.004, lead=1.0):
     m = build_model(p, variant)
     t = time_grid(record, dt)
-    r = simulate(m, t, bump_inputs(t, bump, v, axle_positions(p), start_time=lead))
+    r = simulate(m, t, dataclasses.replace(bump, start=v * lead).inputs(t, v, axle_positions(p)))
     return t, r
+
+
+def _assert_tire_loads_match(res, r):
+    """Tire loads of a one-speed sweep against a time-domain crossing: DLC and minimum total load over the record."""
+    S = res.static.forces
+    F = r.outputs(["F_t1", "F_t2", "F_t3"])
+    np.testing.assert_allclose(res.dlc[0], np.sqrt(np.mean(F**2, axis=0)) / S, rtol=0.01)
+    np.testing.assert_allclose(res.min_total_load[0], S + F.min(axis=0), atol=0.02 * S.min())
 
 
 @pytest.mark.parametrize("variant", ["8dof", "9dof"])
@@ -276,7 +289,7 @@ def test_bump_sweep_matches_time_domain(variant, v):
     bump = Bump(0.05, 0.5, 0.5)
     zero = speed_sweep(P, (variant,), [v], bump)[variant]
     causal = speed_sweep(P, (variant,), [v], bump, weighting_phase="causal")[variant]
-    record = zero.record_s[0]
+    record = zero.record_duration[0]
     assert record == pytest.approx(1.0 + (bump.length + P.s_3) / v + 5.0)
     t, r = _td_bump(P, variant, bump, v, record)
     rc = ride_comfort(t, r["a_z_s"])  # causal digital Wk/Wf filters from rest
@@ -288,11 +301,7 @@ def test_bump_sweep_matches_time_domain(variant, v):
     # VDV (fourth power) depends on the phase: causal matches, zero-phase reshapes the peaks
     assert causal.vdv[0] == pytest.approx(rc.vdv, rel=0.01)
     assert zero.vdv[0] == pytest.approx(rc.vdv, rel=0.08)
-    # tire loads over the record
-    S = zero.static.forces
-    F = r.outputs(["F_t1", "F_t2", "F_t3"])
-    np.testing.assert_allclose(zero.dlc[0], np.sqrt(np.mean(F**2, axis=0)) / S, rtol=0.01)
-    np.testing.assert_allclose(zero.min_total_load[0], S + F.min(axis=0), atol=0.02 * S.min())
+    _assert_tire_loads_match(zero, r)
 
 
 def test_bump_sweep_is_free_of_wraparound():
@@ -311,10 +320,53 @@ def test_bump_liftoff_in_sweep_matches_simulation():
     bump = Bump(0.03, 0.4, 0.4)
     sw = speed_sweep(P, ("8dof",), [3.0, 15.0], bump)["8dof"]
     for j, v in enumerate((3.0, 15.0)):
-        t, r = _td_bump(P, "8dof", bump, v, sw.record_s[j])
+        t, r = _td_bump(P, "8dof", bump, v, sw.record_duration[j])
         total_min = sw.static.forces + r.outputs(["F_t1", "F_t2", "F_t3"]).min(axis=0)
         assert sw.tires_on_ground[j] == bool(np.all(total_min > 0))
     assert sw.tires_on_ground[0] and not sw.tires_on_ground[1]
+
+
+def test_sweep_road_objects():
+    speeds = [5.0, 15.0]
+    # a RandomRoad sweeps its class and band; its seed and length do not matter
+    letter = speed_sweep(P, ("8dof",), speeds, "c", n_min=0.02, n_max=2.0)
+    obj = speed_sweep(P, ("8dof",), speeds, RandomRoad("C", seed=3, length=500.0, n_min=0.02, n_max=2.0))
+    assert letter.road == "C" and obj.kind == letter.kind == "random road"
+    for field in ("a_w", "vdv", "dlc", "min_total_load"):
+        np.testing.assert_array_equal(getattr(obj["8dof"], field), getattr(letter["8dof"], field))
+    # where a bump lies does not matter: axle 1 meets its start lead_time after the start
+    at0 = speed_sweep(P, ("8dof",), speeds, Bump(0.05, 0.5, 0.5))["8dof"]
+    at40 = speed_sweep(P, ("8dof",), speeds, Bump(0.05, 0.5, 0.5, start=40.0))["8dof"]
+    for field in ("a_w", "vdv", "msdv", "dlc", "min_total_load", "record_duration"):
+        np.testing.assert_allclose(getattr(at40, field), getattr(at0, field), rtol=1e-9)
+    # the same bump as a finely sampled profile
+    bump = Bump(0.05, 0.5, 0.5, start=-7.0)
+    x = np.linspace(-7.0, -7.0 + bump.length, 2001)
+    prof = speed_sweep(P, ("8dof",), speeds, ProfileRoad(x, bump.height_at(x)))
+    assert prof.kind == "profile"
+    for field in ("a_w", "vdv", "msdv", "dlc", "min_total_load", "record_duration"):
+        np.testing.assert_allclose(getattr(prof["8dof"], field), getattr(at0, field), rtol=1e-4)
+
+
+def test_profile_sweep_matches_time_domain():
+    # a measured-looking profile that starts and ends at different heights, away from x = 0:
+    # the truck approaches at rest on level road at the height of the profile's start
+    x = np.linspace(30.0, 42.0, 121)
+    z = 0.02 + 0.01 * np.sin(2 * np.pi * (x - 30.0) / 3.0) + 0.015 * (x - 30.0) / 12.0
+    road = ProfileRoad(x, z)
+    v, lead = 8.0, 1.0
+    res = speed_sweep(P, ("8dof",), [v], road, lead_time=lead, weighting_phase="causal")["8dof"]
+    record = res.record_duration[0]
+    assert record == pytest.approx(lead + (12.0 + P.s_3) / v + 5.0)
+    t = time_grid(record, 0.004)
+    x1 = 30.0 + v * (t - lead)  # axle 1 at x = 30 m at t = lead
+    u = np.column_stack([road.height_at(x1 - s) for s in axle_positions(P)]) - z[0]
+    r = simulate(build_model(P, "8dof"), t, u)
+    rc = ride_comfort(t, r["a_z_s"])
+    assert res.a_w[0] == pytest.approx(rc.a_w, rel=0.01)
+    assert res.vdv[0] == pytest.approx(rc.vdv, rel=0.01)
+    assert res.msdv[0] == pytest.approx(rc.msdv, rel=0.01)
+    _assert_tire_loads_match(res, r)
 
 
 def test_sweep_other_variants_and_bad_input():
@@ -334,8 +386,14 @@ def test_sweep_other_variants_and_bad_input():
         speed_sweep(P, ("11dof",), [5.0])
     with pytest.raises(ValueError, match="weighting_phase"):
         speed_sweep(P, ("8dof",), [5.0], Bump(), weighting_phase="linear")
-    with pytest.raises(ValueError, match="route_length_m"):
-        speed_sweep(P, ("8dof",), [5.0], "C", route_length_m=0.0)
+    with pytest.raises(ValueError, match="route_length"):
+        speed_sweep(P, ("8dof",), [5.0], "C", route_length=0.0)
+    with pytest.raises(ValueError, match="time-history road"):
+        speed_sweep(P, ("8dof",), [5.0], TimeRoad([0.0, 1.0], np.zeros((2, 3))))
+    with pytest.raises(ValueError, match="n_min"):
+        speed_sweep(P, ("8dof",), [5.0], RandomRoad("C"), n_min=0.05)
+    with pytest.raises(ValueError, match="lead_time"):
+        speed_sweep(P, ("8dof",), [5.0], Bump(), lead_time=-1.0)
     with pytest.raises(ValueError, match="variant"):
         sw["8dof"]
 
@@ -373,3 +431,42 @@ def test_max_safe_speed_synthetic():
         max_safe_speed(v, -ones, ones)
     with pytest.raises(ValueError, match="comfort_threshold"):
         max_safe_speed(v, ones, ones, 0.0)
+
+
+# ---------------------------------------------------------------------------
+# one eigen-decomposition per model
+# ---------------------------------------------------------------------------
+
+
+def test_one_eigen_decomposition_per_model(monkeypatch):
+    calls = []
+    eig = np.linalg.eig
+    monkeypatch.setattr(np.linalg, "eig", lambda a: calls.append(a.shape) or eig(a))
+    for variant in ("8dof", "9dof-paper"):
+        m = build_model(P, variant)
+        md = m.modes()
+        fr = m.frequency_response([0.5, 2.0, 10.0], ["z_ch", "F_t2"], speed=10.0)
+        random_road_response(m, "C", 10.0)
+        m.modes()
+        assert len(calls) == 1
+        # the shared arrays are read-only, and modes() sorted a copy
+        assert not m.eigen.values.flags.writeable and not m.eigen.vectors.flags.writeable
+        np.testing.assert_allclose(md.eigenvalues, m.modes().eigenvalues)
+        assert np.all(np.isfinite(fr.combined))
+        calls.clear()
+    speed_sweep(P, ("8dof", "9dof"), [5.0, 10.0], Bump())
+    assert len(calls) == 2  # one per swept model
+
+
+def test_transfer_without_eigenvectors_matches_modal_sum():
+    # 9dof-paper's rigid pitch makes V ill-conditioned (cond ≈ 1e7 at the defaults; from 1e8 on
+    # transfer() solves (sI − A) X = B instead): both ways agree
+    from model.frequency import transfer
+
+    m = build_model(P, "9dof-paper")
+    s = 0.3 + 2j * np.pi * np.geomspace(0.05, 50.0, 40)
+    modal = transfer(m, s, ("z_ch", "th_ch", "a_z_s", "F_t2"))
+    m.__dict__["eigen"] = dataclasses.replace(m.eigen, defective=True, modal_inputs=None)
+    solved = transfer(m, s, ("z_ch", "th_ch", "a_z_s", "F_t2"))
+    for j in range(solved.shape[1]):  # per output: their units differ
+        np.testing.assert_allclose(modal[:, j], solved[:, j], rtol=1e-6, atol=1e-9 * np.abs(solved[:, j]).max())

@@ -1,0 +1,492 @@
+"""Ride metrics of several variants over a range of speeds, and the highest safe speed.
+
+Everything goes through the frequency domain: the transfer matrix H_i of each
+variant does not depend on speed, so it is computed once; each speed changes
+only the axle delays s_i/v and the road.
+
+* A random road (an ISO 8608 class letter or a :class:`~model.road.RandomRoad`)
+  gives the stationary Gaussian metrics of :mod:`model.spectral` at every
+  speed from one integration grid.
+* A road defined in distance (:class:`~model.road.Bump`,
+  :class:`~model.road.ProfileRoad`) is crossed once at every speed: the
+  feature under axle 1 is transformed by one FFT per speed, multiplied by the
+  delayed sum Σ_i H_i e^{−sτ_i} and brought back to time by an inverse FFT,
+  all speeds at once.
+
+:func:`max_safe_speed` turns the per-speed metrics into the highest speed that
+is both comfortable and keeps every tire on the ground.
+
+Pure numerics: numpy and scipy.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import scipy.fft
+
+from . import _checks
+from .comfort import COMFORT_BANDS, comfort_class
+from .frequency import delayed_sum, transfer
+from .loads import StaticLoads, static_axle_loads
+from .road import DistanceRoad, RandomRoad, TimeRoad, axle_positions
+from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, road_class as canonical_class
+from .spectral import CORE_OUTPUTS, random_road_spectra
+from .stochastic import N_POINTS_RANGE, stationary_msdv, stationary_vdv
+from .weighting import weighting_gain, weighting_response
+
+__all__ = [
+    "DEFAULT_COMFORT_THRESHOLD",
+    "SpeedLimit",
+    "max_safe_speed",
+    "VariantSweep",
+    "SpeedSweep",
+    "speed_sweep",
+]
+
+#: Default "a little uncomfortable" upper bound of ISO 2631-1 Annex C (m/s²).
+DEFAULT_COMFORT_THRESHOLD = COMFORT_BANDS[1].upper
+
+# Profile sweep: an exponential window e^{−σt} (σ from e^{−σT} = 1e-6 over the FFT
+# period T) keeps the periodic FFT from wrapping lightly damped ringing back onto
+# the start; the padding lets the slow Wf weighting (0.08 Hz high pass, decay
+# rate 0.36 1/s) die out within the period.
+_WRAP_ATTENUATION = 1e-6
+_WEIGHTING_PAD = 20.0  # s
+# Speeds are crossed in chunks of at most this many samples (speeds × FFT length),
+# so a long profile at many speeds stays within a few hundred MB.
+_CHUNK_SAMPLES = 2**21
+_MAX_FFT_SAMPLES = 2**24
+
+
+# ---------------------------------------------------------------------------
+# highest safe speed
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SpeedLimit:
+    """Highest speed of a sweep that is both comfortable and keeps the tires down.
+
+    Attributes
+    ----------
+    speed : float or None
+        The limit, m/s: the top of the run of acceptable speeds that starts at
+        the lowest swept speed, refined by linear interpolation of the
+        violated margin(s) to their zero between the last acceptable and the
+        first unacceptable grid speed.  The top swept speed if every speed is
+        acceptable; None if even the lowest one is not.
+    grid_speed : float or None
+        The last acceptable grid speed of that run (no interpolation).
+    limited_by : str
+        "comfort", "tire lift-off", "comfort and tire lift-off", or
+        "none within the sweep" (every swept speed is acceptable).
+    """
+
+    speed: float | None
+    grid_speed: float | None
+    limited_by: str
+
+
+def max_safe_speed(speeds, a_w, tire_margin, comfort_threshold: float = DEFAULT_COMFORT_THRESHOLD) -> SpeedLimit:
+    """Highest speed with a_w < threshold and every tire on the ground.
+
+    A speed is acceptable when ``a_w < comfort_threshold`` and
+    ``tire_margin > 0`` (the tire-load criterion expressed as a margin, e.g.
+    1 − 3·DLC for a random road, the lowest total tire load over the static
+    load for a bump).  Speeds above the first unacceptable one are not
+    considered, even if acceptable again (a resonance crossed on the way).
+
+    Parameters
+    ----------
+    speeds : array_like (n,)
+        Strictly increasing, m/s.
+    a_w : array_like (n,)
+        Weighted r.m.s. seat acceleration at each speed, m/s², >= 0.
+    tire_margin : array_like (n,)
+        > 0 where every tire stays on the ground.
+    comfort_threshold : float
+        m/s², > 0 (default 0.63, top of "a little uncomfortable").
+
+    Returns
+    -------
+    SpeedLimit
+    """
+    v = _checks.speeds(speeds)
+    aw = _checks.array(a_w, "a_w", "m/s²", shape=v.shape, low=0.0)
+    tm = _checks.array(tire_margin, "tire_margin", shape=v.shape)
+    thr = _checks.positive(comfort_threshold, "comfort_threshold", "m/s²", 100.0)
+    margins = {"comfort": thr - aw, "tire lift-off": tm}
+    ok = (margins["comfort"] > 0) & (margins["tire lift-off"] > 0)
+    if not ok[0]:
+        return SpeedLimit(None, None, " and ".join(k for k, m in margins.items() if m[0] <= 0))
+    if np.all(ok):
+        return SpeedLimit(float(v[-1]), float(v[-1]), "none within the sweep")
+    k = int(np.argmin(ok)) - 1  # last acceptable index of the first run
+    limits = {}
+    for name, m in margins.items():
+        if m[k + 1] <= 0:
+            limits[name] = v[k] + (v[k + 1] - v[k]) * m[k] / (m[k] - m[k + 1])
+    speed = min(limits.values())
+    binding = [name for name, s in limits.items() if s <= speed * (1 + 1e-12)]
+    return SpeedLimit(float(speed), float(v[k]), " and ".join(binding))
+
+
+# ---------------------------------------------------------------------------
+# speed sweep
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class VariantSweep:
+    """One variant across the speeds of a :class:`SpeedSweep`.
+
+    Per-speed arrays have shape (n_speeds,), per-axle ones (n_speeds, 3).
+
+    Attributes
+    ----------
+    variant : str
+    speeds : ndarray
+    a_w : ndarray
+        Wk-weighted seat r.m.s., m/s² (random road: stationary σ_w; profile:
+        sqrt(weighted energy of the crossing / record duration)).
+    a_wf : ndarray
+        Wf-weighted seat r.m.s., same convention, m/s².
+    vdv : ndarray
+        m/s^1.75 (random road: a_w·(3T)^¼ over T = route/v; profile: the crossing).
+    msdv : ndarray
+        m/s^1.5 (random road: a_wf·√T; profile: the crossing).
+    comfort : tuple of str
+        ISO 2631-1 Annex C class of a_w.
+    dlc : ndarray (n, 3)
+        Dynamic load coefficient σ_i/S_i (profile: r.m.s. over the record).
+    worst_dlc : ndarray
+        max over the axles.
+    imbalance_dynamic_rms : ndarray
+        r.m.s. of (F_2 − F_3) over the mean static rear load S̄.
+    imbalance_static : float
+        (S_2 − S_3)/S̄.
+    min_total_load : ndarray (n, 3)
+        Random road: S_i − 3σ_i (the 3-sigma low load); profile: minimum of
+        S_i + F_i(t) over the record, N.
+    tires_on_ground : ndarray of bool
+        min_total_load > 0 on every axle.
+    comfort_ok : ndarray of bool
+        a_w < the comfort threshold.
+    tire_margin : ndarray
+        min over the axles of min_total_load/S_i (> 0: on the ground).
+    static : StaticLoads
+    limit : SpeedLimit
+        Highest acceptable speed (see :func:`max_safe_speed`).
+    record_duration : ndarray or None
+        Profile only: record duration at each speed, s.
+    """
+
+    variant: str
+    speeds: np.ndarray
+    a_w: np.ndarray
+    a_wf: np.ndarray
+    vdv: np.ndarray
+    msdv: np.ndarray
+    comfort: tuple[str, ...]
+    dlc: np.ndarray
+    worst_dlc: np.ndarray
+    imbalance_dynamic_rms: np.ndarray
+    imbalance_static: float
+    min_total_load: np.ndarray
+    tires_on_ground: np.ndarray
+    comfort_ok: np.ndarray
+    tire_margin: np.ndarray
+    static: StaticLoads
+    limit: SpeedLimit
+    record_duration: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class SpeedSweep:
+    """Ride metrics of several variants over a range of speeds.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        m/s.
+    road : str, RandomRoad, Bump or ProfileRoad
+        The road swept: an ISO 8608 class letter (canonical, e.g. "C") or the
+        road object given.
+    kind : str
+        "random road" (stationary, frequency domain) or "profile" (one
+        crossing of a road defined in distance).
+    comfort_threshold : float
+        m/s².
+    route_length : float or None
+        Random road: the distance driven for VDV and MSDV, m.
+    results : dict
+        Variant name → :class:`VariantSweep`.
+    elapsed : float
+        Compute time of the sweep, s.
+    """
+
+    speeds: np.ndarray
+    road: object
+    kind: str
+    comfort_threshold: float
+    route_length: float | None
+    results: dict
+    elapsed: float
+
+    def __getitem__(self, variant: str) -> VariantSweep:
+        if variant not in self.results:
+            raise ValueError(f"variant {variant!r} not in this sweep; swept: {', '.join(self.results)}")
+        return self.results[variant]
+
+    @property
+    def variants(self) -> tuple[str, ...]:
+        return tuple(self.results)
+
+
+def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_total, static, threshold, record=None):
+    S = static.forces
+    margin = np.min(min_total / S[None, :], axis=1)
+    return VariantSweep(
+        variant=variant,
+        speeds=speeds,
+        a_w=a_w,
+        a_wf=a_wf,
+        vdv=vdv,
+        msdv=msdv,
+        comfort=tuple(comfort_class(x) for x in a_w),
+        dlc=dlc,
+        worst_dlc=dlc.max(axis=1),
+        imbalance_dynamic_rms=imb_dyn,
+        imbalance_static=float((S[1] - S[2]) / static.mean_rear),
+        min_total_load=min_total,
+        tires_on_ground=np.all(min_total > 0, axis=1),
+        comfort_ok=a_w < threshold,
+        tire_margin=margin,
+        static=static,
+        limit=max_safe_speed(speeds, a_w, margin, threshold),
+        record_duration=record,
+    )
+
+
+def _random_sweep_variant(model, speeds, road_class, lo, hi, n_points, route_length, threshold) -> VariantSweep:
+    spectra = random_road_spectra(model, road_class, speeds, lo, hi, n_points, CORE_OUTPUTS)
+    static = static_axle_loads(model)
+    S = static.forces
+    tire = np.column_stack([spectra.rms(n) for n in ("F_t1", "F_t2", "F_t3")])
+    a_w, a_wf = spectra.rms("Wk·a_z_s"), spectra.rms("Wf·a_z_s")
+    T = route_length / speeds
+    return _variant_result(
+        model.variant, speeds, a_w, a_wf,
+        stationary_vdv(a_w, T), stationary_msdv(a_wf, T),
+        tire / S[None, :], spectra.rms("F_t2−F_t3") / static.mean_rear,
+        S[None, :] - 3.0 * tire, static, threshold,
+    )
+
+
+def _profile_sweep_variant(model, road, speeds, dt, lead_time, settle_time, phase, threshold) -> VariantSweep:
+    """One crossing of a distance road at every speed, by FFT, from rest."""
+    positions = axle_positions(model.values)
+    x_start, x_end = road.extent
+    record = lead_time + (x_end - x_start + positions[-1]) / speeds + settle_time
+    n = scipy.fft.next_fast_len(int(math.ceil((record.max() + _WEIGHTING_PAD) / dt)), real=True)
+    if n > _MAX_FFT_SAMPLES:
+        raise ValueError(
+            f"the crossing of this road ({x_end - x_start:g} m) at {speeds[0]:g} m/s needs {n} samples of dt = {dt:g} s; "
+            f"at most {_MAX_FFT_SAMPLES} allowed: raise the lowest speed or dt, or shorten the road"
+        )
+    t = np.arange(n) * dt
+    sigma = -math.log(_WRAP_ATTENUATION) / (n * dt)
+    window = np.exp(-sigma * t)
+    f = scipy.fft.rfftfreq(n, dt)
+    s = sigma + 2j * np.pi * f
+    H = transfer(model, s, CORE_OUTPUTS)  # speed independent, in the exponentially damped domain
+    # ISO weightings of the seat acceleration in the frequency domain
+    if phase == "zero":
+        Wk, Wf = weighting_gain("Wk", f), weighting_gain("Wf", f)
+    else:
+        Wk, Wf = weighting_response("Wk", f), weighting_response("Wf", f)
+    # the truck approaches at rest on level road at the height where the feature starts
+    level = float(road.height_at(x_start))
+    static = static_axle_loads(model)
+    S = static.forces
+
+    def cross(v: np.ndarray, rec: np.ndarray) -> tuple[np.ndarray, ...]:
+        # axle 1 meets x_start at lead_time at every speed
+        u1 = road.height_at(x_start + v[:, None] * (t[None, :] - lead_time)) - level
+        Y = np.swapaxes(delayed_sum(H, s, positions[None, :] / v[:, None]), 1, 2)  # (n_v, 4, n_f)
+        y = scipy.fft.irfft(Y * scipy.fft.rfft(u1 * window, axis=1)[:, None, :], n=n, axis=-1) / window  # from rest
+        A = scipy.fft.rfft(y[:, 0], axis=1)
+        awk = scipy.fft.irfft(A * Wk, n=n, axis=1)
+        awf = scipy.fft.irfft(A * Wf, n=n, axis=1)
+        in_record = t[None, :] <= rec[:, None] + 1e-9  # the samples of time_grid(rec, dt)
+        F = y[:, 1:4]  # (n_v, 3, n)
+        count = in_record.sum(axis=1)
+        diff = np.where(in_record, F[:, 1] - F[:, 2], 0.0)
+        return (
+            np.sqrt(np.sum(awk**2, axis=1) * dt / rec),  # a_w
+            np.sqrt(np.sum(awf**2, axis=1) * dt / rec),  # a_wf
+            (np.sum(awk**4, axis=1) * dt) ** 0.25,  # vdv
+            np.sqrt(np.sum(awf**2, axis=1) * dt),  # msdv
+            np.sqrt(np.sum(np.where(in_record[:, None], F**2, 0.0), axis=2) / count[:, None]) / S[None, :],  # dlc
+            np.sqrt(np.sum(diff**2, axis=1) / count) / static.mean_rear,  # imbalance
+            S[None, :] + np.min(np.where(in_record[:, None], F, np.inf), axis=2),  # min total load
+        )
+
+    chunk = max(1, _CHUNK_SAMPLES // n)
+    parts = [cross(speeds[i : i + chunk], record[i : i + chunk]) for i in range(0, speeds.size, chunk)]
+    a_w, a_wf, vdv, msdv, dlc, imb, min_total = (np.concatenate(p) for p in zip(*parts))
+    return _variant_result(model.variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb, min_total, static, threshold, record)
+
+
+def speed_sweep(
+    parameters=None,
+    variants: Sequence[str] = ("8dof", "9dof"),
+    speeds=None,
+    road="C",
+    comfort_threshold: float = DEFAULT_COMFORT_THRESHOLD,
+    route_length: float = 10_000.0,
+    *,
+    n_min: float | None = None,
+    n_max: float | None = None,
+    n_points: int = 2000,
+    dt: float = 0.004,
+    lead_time: float = 1.0,
+    settle_time: float = 5.0,
+    weighting_phase: str = "zero",
+) -> SpeedSweep:
+    """Seat comfort, motion sickness and tire loads of several variants over a range of speeds.
+
+    Everything goes through the frequency domain: H_i(f) is computed once per
+    variant; each speed changes only the axle delays s_i/v and the road
+    spectrum.
+
+    Random road (``road`` a class letter or a :class:`~model.road.RandomRoad`,
+    of which only the class and band matter).  Stationary Gaussian response
+    on the ISO 8608 band n_min..n_max (see
+    :func:`~model.stochastic.random_road_response`): a_w = σ of the
+    Wk-weighted seat acceleration, a_wf of the Wf-weighted one; over the
+    travel time T = route_length / v, VDV = a_w·(3T)^¼ (Gaussian: E[a⁴] = 3σ⁴)
+    and MSDV = a_wf·√T.  A tire counts as "on the ground" when S_i − 3σ_i > 0,
+    i.e. DLC < 1/3 (a Gaussian load then drops below zero less than 0.13 % of
+    the time).
+
+    Road defined in distance (``road`` a :class:`~model.road.Bump` or
+    :class:`~model.road.ProfileRoad`: anything with ``height_at`` and
+    ``extent``).  The truck starts at rest on level road at the height where
+    the feature starts, x_start = ``road.extent[0]``; axle 1 reaches x_start
+    ``lead_time`` after the start at every speed (so a bump's own ``start``
+    does not matter), and the record runs until ``settle_time`` after axle 3
+    has left the feature, T_rec = lead_time + (feature length + s_3)/v +
+    settle_time.  The road under axle 1 is sampled at ``dt`` for every speed
+    and transformed by one FFT; the responses return to time by an inverse
+    FFT, all speeds at once.  An exponential window e^{−σt} (wrap-around
+    attenuated 1e-6) stops lightly damped ringing from wrapping onto the start
+    of the periodic FFT record, which is padded 20 s beyond the longest
+    record.  The ISO weightings are applied in the frequency domain:
+    ``weighting_phase="zero"`` (default) multiplies by |W(f)|, a zero-phase,
+    non-causal filter; ``"causal"`` by the complex analog W(j2πf), as an
+    instrument would.  The weighted energy, and so a_w and MSDV, is the same
+    for both (Parseval); VDV (fourth power) depends on the phase.  VDV and
+    MSDV are doses of the whole crossing; a_w = sqrt(weighted energy / T_rec).
+    DLC, the imbalance and the minimum total tire load (lift-off when
+    <= 0) are taken over the record.
+
+    Parameters
+    ----------
+    parameters : TruckParameters, optional
+        Default: the T810 estimate.
+    variants : sequence of str
+        Any of "8dof", "9dof-paper", "9dof", "10dof".
+    speeds : array_like, optional
+        Strictly increasing, m/s, in (0, 100]; default 50 speeds 2..30 m/s.
+    road : str, RandomRoad, Bump or ProfileRoad
+        ISO 8608 class "A".."H" (default "C"), a random road, or a road
+        defined in distance.  A :class:`~model.road.TimeRoad` is the same at
+        every speed and cannot be swept.
+    comfort_threshold : float
+        a_w limit, m/s² (default 0.63, top of "a little uncomfortable").
+    route_length : float
+        Random road: distance driven for VDV/MSDV, m, in (0, 1e7].
+    n_min, n_max : float, optional
+        Class letter: spatial band, cycles/m (default ISO 8608's
+        0.011..2.83).  A RandomRoad carries its own band: do not give them.
+    n_points : int
+        Random road: log-grid points over the swept band, in [200, 200000].
+    dt : float
+        Profile: sampling step, s, in (0, 0.02].
+    lead_time, settle_time : float
+        Profile: time before axle 1 meets the feature and after axle 3
+        leaves it, s, in [0, 600].
+    weighting_phase : {"zero", "causal"}
+        Profile: how the weightings are applied (see above).
+
+    Returns
+    -------
+    SpeedSweep
+        ``sweep["9dof"].a_w``, ``.worst_dlc``, ``.limit.speed``, ...
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it), an unknown variant, or a
+        road that cannot be swept in speed.
+    """
+    from .parameters import TruckParameters
+    from .system import build_model
+
+    start = time.perf_counter()
+    parameters = TruckParameters() if parameters is None else parameters
+    if isinstance(variants, str):
+        variants = (variants,)
+    variants = tuple(dict.fromkeys(variants))
+    if not variants:
+        raise ValueError("variants must name at least one variant")
+    v = _checks.speeds(np.linspace(2.0, 30.0, 50) if speeds is None else speeds)
+    threshold = _checks.positive(comfort_threshold, "comfort_threshold", "m/s²", 100.0)
+    models = {name: build_model(parameters, name) for name in variants}
+
+    if isinstance(road, (str, RandomRoad)):
+        if isinstance(road, RandomRoad):
+            if n_min is not None or n_max is not None:
+                raise ValueError("n_min and n_max must not be given with a RandomRoad: it carries its own band")
+            cls, lo, hi = road.road_class, road.n_min, road.n_max
+        else:
+            road = cls = canonical_class(road)
+            lo, hi = _checks.band(ISO8608_N_MIN if n_min is None else n_min, ISO8608_N_MAX if n_max is None else n_max)
+        n_points = _checks.integer(n_points, "n_points", *N_POINTS_RANGE)
+        route = _checks.positive(route_length, "route_length", "m", 1e7)
+        kind = "random road"
+        results = {
+            name: _random_sweep_variant(m, v, cls, lo, hi, n_points, route, threshold) for name, m in models.items()
+        }
+    elif isinstance(road, DistanceRoad):
+        dt = _checks.positive(dt, "dt", "s", 0.02)
+        lead_time = _checks.nonnegative(lead_time, "lead_time", "s", 600.0)
+        settle_time = _checks.nonnegative(settle_time, "settle_time", "s", 600.0)
+        _checks.choice(weighting_phase, "weighting_phase", ("zero", "causal"))
+        route, kind = None, "profile"
+        results = {
+            name: _profile_sweep_variant(m, road, v, dt, lead_time, settle_time, weighting_phase, threshold)
+            for name, m in models.items()
+        }
+    elif isinstance(road, TimeRoad):
+        raise ValueError("road: a time-history road (TimeRoad) is the same at every speed and cannot be swept in speed")
+    else:
+        raise ValueError(
+            f"road must be an ISO 8608 class letter 'A'..'H', a RandomRoad, or a road defined in distance "
+            f"(Bump, ProfileRoad); got {road!r}"
+        )
+    return SpeedSweep(
+        speeds=v,
+        road=road,
+        kind=kind,
+        comfort_threshold=threshold,
+        route_length=route,
+        results=results,
+        elapsed=time.perf_counter() - start,
+    )
