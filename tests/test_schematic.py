@@ -8,10 +8,11 @@ the Python heights.
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import json
 import shutil
 import subprocess
+from types import SimpleNamespace
 
 import numpy as np
 import panel as pn
@@ -20,6 +21,7 @@ import pytest
 
 from dashboard.state import DEFAULT_VALUES, create_state
 from dashboard.views.schematic import (
+    ANIMATE_JS,
     FPS,
     GROUPS,
     MAX_FRAMES,
@@ -29,14 +31,25 @@ from dashboard.views.schematic import (
     PLAYER_INTERVAL_MS,
     SchematicView,
     drawing,
+    frame_times,
     glyph_data,
     mode_frames,
     result_drawing,
-    road_profile,
     schematic_frames,
     time_frames,
 )
-from model import Bump, TruckParameters, build_model
+from model import (
+    Bump,
+    DistanceRoad,
+    ProfileRoad,
+    RandomRoad,
+    TimeRoad,
+    TruckParameters,
+    axle_positions,
+    build_model,
+    simulate,
+    time_grid,
+)
 from model.variants import VARIANTS
 
 VALUES = dict(DEFAULT_VALUES)
@@ -49,17 +62,51 @@ def state():
     return create_state()
 
 
-@pytest.fixture(scope="module")
-def profiled(state):
-    """The default result with a bump profile that is consistent with its inputs (axle 1 at speed·t)."""
-    r = state.result
-    bump = Bump(state.bump_height, state.ramp_length, state.plateau_length)
-    s = np.linspace(-2.0, bump.length + 2.0, 400)
-    return dataclasses.replace(r, road_profile=(s + r.speed * r.start_time, bump.height_at(s)))
+def replaced(result, **changes):
+    """A shallow copy of a result with some fields changed (a Result or a stand-in)."""
+    out = copy.copy(result)
+    for name, value in changes.items():
+        setattr(out, name, value)
+    return out
 
 
-def chassis_x(d):
-    return d.points("chassis")[0]
+#: Simulation step of :func:`drive`: the frame times k/FPS lie on its grid, so
+#: interpolating u at a frame time is exact and the road checks can be tight.
+DRIVE_DT = 1.0 / (10 * FPS)
+
+
+def drive(road, variant="9dof", speed=5.0, duration=3.0, dt=DRIVE_DT):
+    """A result as the state builds it (the model driven with ``road.inputs``), any road kind and time step.
+
+    Only the fields the schematic reads (dashboard.state.Result): parameters,
+    t, u, variants (simulation, modes), order, speed, road, road_label.
+    """
+    p = TruckParameters()
+    t = time_grid(duration, dt)
+    u = road.inputs(t, speed, axle_positions(p))
+    model = build_model(p, variant)
+    vr = SimpleNamespace(variant=variant, model=model, simulation=simulate(model, t, u), modes=model.modes())
+    return SimpleNamespace(parameters=p.values(), t=t, u=u, variants={variant: vr}, order=(variant, variant),
+                           speed=float(speed), road=road, road_label=type(road).__name__)
+
+
+def _time_road():
+    t = np.linspace(0.0, 3.0, 61)
+    return TimeRoad(t, np.column_stack([0.05 * np.sin(3.0 * t), 0.04 * np.sin(2.0 * t + 1.0), 0.03 * np.cos(5.0 * t)]))
+
+
+def _profile_road():
+    x = np.linspace(-10.0, 25.0, 141)  # knots 0.25 m apart
+    return ProfileRoad(x, 0.04 * np.sin(1.3 * x) + 0.02 * np.cos(3.1 * x))
+
+
+#: Every road kind of model.road, as the dashboard may drive the model with it.
+ROADS = {
+    "bump": lambda: Bump(0.1, 1.0, 1.0, start=1.0),
+    "random": lambda: RandomRoad("D", seed=3, length=60.0),
+    "profile": _profile_road,
+    "time": _time_road,
+}
 
 
 # -- static geometry ---------------------------------------------------------------
@@ -153,7 +200,7 @@ def test_beam_pitch_row_front_end_up():
     d = drawing(VALUES, "9dof")
     f = d.frame_vector(th_b=0.01)
     dy = d.points("beam", f)[1] - d.points("beam")[1]
-    assert dy == pytest.approx([+L_LS * 0.01, -L_LS * 0.01])  # MODEL.md: front end (wheel 2) moves +l_Ls·th_b
+    assert dy == pytest.approx([+L_LS * 0.01, -L_LS * 0.01])  # README conventions: the front end (wheel 2) moves +l_Ls·th_b
     assert d.points("beam pivot", f)[1] == pytest.approx(d.points("beam pivot")[1])
     assert d.points("chassis", f)[1] == pytest.approx(d.points("chassis")[1])
 
@@ -203,28 +250,96 @@ def test_time_frames_follow_the_simulation(state):
     assert not fr.mode
 
 
-def test_road_profile_samples_and_payload(profiled):
-    assert road_profile(profiled) is not None
-    d, fr = schematic_frames(profiled, "9dof")
+def test_road_samples_and_payload(state):
+    r = state.result
+    assert isinstance(r.road, DistanceRoad)  # the default road is the bump
+    d, fr = schematic_frames(r, "9dof")
     assert d.road_s.size == N_ROAD_SAMPLES and d.n_cols == 9 + 3 + N_ROAD_SAMPLES
-    s, z = profiled.road_profile
-    k = 45  # t = 1.5 s: axle 1 half way over the bump
+    assert set(axle_positions(r.parameters)) <= set(d.road_s)  # one sample under each axle
+    k = int(np.argmax(fr.values[:, d.n_dof]))  # axle 1 on top of the bump
     road = fr.values[k, d.n_dof + 3 :]
-    assert road == pytest.approx(np.interp(profiled.speed * fr.times[k] - d.road_s, s, z), abs=1e-6)
+    assert road == pytest.approx(r.road.height_at(r.speed * fr.times[k] - d.road_s), abs=1e-6)
     assert road.max() > 0.05
     # under each axle the drawn road is the input u_i
     x, y = d.points("road", fr.values[k].astype(float))
     for i, pos in enumerate((0.0, S_2, S_3)):
-        assert np.interp(-pos, x[::-1], y[::-1]) == pytest.approx(fr.values[k, d.n_dof + i], abs=5e-3)
+        assert np.interp(-pos, x[::-1], y[::-1]) == pytest.approx(fr.values[k, d.n_dof + i], abs=1e-4)
     assert fr.nbytes < 300_000, fr.nbytes  # 25 s run, the largest frame vector
 
 
-def test_inconsistent_profile_is_not_drawn(profiled):
-    s, z = profiled.road_profile
-    wrong = dataclasses.replace(profiled, road_profile=(s - 3.0, z))
-    assert road_profile(wrong) is None
-    d = result_drawing(wrong, "9dof")
+def _road_heights(d, fr):
+    """The drawn road polyline in every frame: x (vertices,) and heights (frames, vertices), magnification 1."""
+    idx = d.part("road").index
+    return d.x[idx], d.y0[idx][None, :] + fr.values.astype(float) @ d.J[idx].T
+
+
+@pytest.mark.parametrize("kind", list(ROADS))
+def test_drawn_road_under_each_axle_is_the_input(kind):
+    """In every frame the drawn road under axle i is u_i, the input the model was driven with.
+
+    For a distance road the drawn road comes from ``road.height_at`` (where
+    model.road places the profile), the input from ``road.inputs``: if the two
+    ever disagree about where the profile lies, or the schematic places its
+    samples differently, this fails.  A time road is drawn through u1..u3.
+    """
+    road = ROADS[kind]()
+    r = drive(road)
+    d, fr = schematic_frames(r, "9dof")
+    distance = isinstance(road, DistanceRoad)
+    assert distance == (kind != "time")
+    assert d.road_s.size == (N_ROAD_SAMPLES if distance else 0)
+    assert fr.times == pytest.approx(frame_times(r.t)) and fr.n == 3 * FPS + 1
+
+    x, y = _road_heights(d, fr)
+    for i, s_i in enumerate(axle_positions(r.parameters)):
+        under = np.flatnonzero(np.isclose(x, -s_i, rtol=0, atol=1e-12))
+        assert under.size >= 1, f"no road vertex under axle {i + 1}"
+        expected = np.interp(fr.times, r.t, r.u[:, i])
+        assert np.ptp(expected) > 0.02, "the road must move under every axle for the check to mean anything"
+        for j in under:
+            assert y[:, j] == pytest.approx(expected, abs=1e-6), f"{kind}: axle {i + 1}"
+        # the tire's contact end sits on that road vertex
+        contact = d.heights(fr.values[0].astype(float))[d.part(f"tire {i + 1}: k_t{i + 1}").index[0]]
+        assert contact == pytest.approx(y[0, under[0]], abs=1e-6)
+
+
+@pytest.mark.parametrize("kind", [k for k in ROADS if k != "time"])
+def test_drawn_road_is_where_the_road_data_puts_it(kind):
+    """Anchored in each road's own data, not in ``height_at``: axle i is at x = v·t − s_i.
+
+    The test above compares two answers of model.road with each other; this
+    one fails too if the whole profile moved (e.g. ``height_at`` shifted by a
+    metre, the inputs with it).
+    """
+    road = ROADS[kind]()
+    r = drive(road)
+    d, fr = schematic_frames(r, "9dof")
+    positions = axle_positions(r.parameters)
+    x, y = _road_heights(d, fr)
+    drawn = np.column_stack([y[:, np.flatnonzero(np.isclose(x, -s, rtol=0, atol=1e-12))[0]] for s in positions])
+    x = r.speed * fr.times[:, None] - positions[None, :]  # where each axle is on the road
+    if isinstance(road, Bump):
+        lo, hi = road.extent
+        top = (x >= lo + road.ramp_length + 1e-9) & (x <= hi - road.ramp_length - 1e-9)
+        flat = (x <= lo - 1e-9) | (x >= hi + 1e-9)
+        assert top.sum() >= 3 * 3 and flat.sum() >= 3 * 10
+        assert drawn[top] == pytest.approx(road.height, abs=1e-6)
+        assert drawn[flat] == pytest.approx(0.0, abs=1e-6)
+    else:
+        xs, zs = (road.x, road.z) if isinstance(road, ProfileRoad) else road.profile
+        assert drawn == pytest.approx(np.interp(x, xs, zs), abs=1e-6)
+
+
+def test_time_road_is_drawn_through_the_inputs():
+    r = drive(_time_road(), duration=1.0)
+    d = result_drawing(r, "9dof")
     assert d.road_s.size == 0 and d.n_cols == 12  # straight segments through u1..u3
+    # a drawing with road samples needs a road with a profile in distance
+    sampled = drawing(r.parameters, "9dof", road_samples=N_ROAD_SAMPLES)
+    with pytest.raises(ValueError, match="no profile"):
+        time_frames(r, "9dof", sampled)
+    with pytest.raises(ValueError, match="road_samples"):
+        drawing(r.parameters, "9dof", road_samples=3)
 
 
 def test_long_run_is_strided(state):
@@ -238,7 +353,7 @@ def test_nan_never_reaches_the_frames(state):
     r = state.result
     u = r.u.copy()
     u[100:200, 1] = np.nan
-    fr = time_frames(dataclasses.replace(r, u=u), "9dof")
+    fr = time_frames(replaced(r, u=u), "9dof")
     assert np.all(np.isfinite(fr.values))
     d = result_drawing(r, "9dof")
     data = glyph_data(d, np.full(d.n_cols, np.nan), 3.0)
@@ -272,7 +387,7 @@ def test_mode_frames_one_cycle(state):
 
 # -- the view -------------------------------------------------------------------------------
 def test_view_pushes_frames_and_player(state):
-    v = SchematicView(state)
+    v = SchematicView(state=state)
     assert v.drawing.variant == state.result.order[1]  # schematic_variant "B"
     assert v.player.end == v.frames.n - 1 and v.player.interval <= PLAYER_INTERVAL_MS <= 33
     assert v.player.loop_policy == "loop"
@@ -294,7 +409,7 @@ def test_view_pushes_frames_and_player(state):
 
 def test_view_rebuilds_on_parameter_change():
     s = create_state()
-    v = SchematicView(s)
+    v = SchematicView(state=s)
     assert v.drawing.points("wheel 3")[0] == pytest.approx([-S_3])
     s.set_value("s_3", 5.0)
     assert v.drawing.points("wheel 3")[0] == pytest.approx([-5.0])
@@ -305,7 +420,7 @@ def test_view_rebuilds_on_parameter_change():
 
 def test_view_variant_toggle():
     s = create_state()
-    v = SchematicView(s)
+    v = SchematicView(state=s)
     assert v.drawing.has("beam") and len(v.sources["beam"].data["xs"]) == 1
     assert set(v.toggle.options) == {"A: 8dof", "B: 9dof"}
     v.toggle.value = "A"
@@ -317,7 +432,7 @@ def test_view_variant_toggle():
 
 def test_view_mode_and_back():
     s = create_state()
-    v = SchematicView(s)
+    v = SchematicView(state=s)
     time_n, time_title = v.frames.n, v.figure.title.text
     i = _beam_walk(s.result)
     s.selected_mode = ("9dof", i)
@@ -344,7 +459,7 @@ def test_view_mode_and_back():
 def test_empty_when_no_result():
     s = create_state(variant_a="10dof")  # m_Ls = 0 is rejected for 10dof: no result
     assert s.result is None
-    v = SchematicView(s)
+    v = SchematicView(state=s)
     assert v.drawing is None and v.frames is None
     assert all(len(src.data.get("xs", src.data.get("x"))) == 0 for src in v.sources.values())
     assert v.player.end >= 1
@@ -352,7 +467,7 @@ def test_empty_when_no_result():
 
 
 def test_builds_a_bokeh_model():
-    v = SchematicView(create_state())
+    v = SchematicView(state=create_state())
     root = pn.panel(v).get_root()
     assert root is not None
     callbacks = [cb for m in root.references() for cb in getattr(m, "js_property_callbacks", {}).get("change:value", [])]
@@ -360,41 +475,54 @@ def test_builds_a_bokeh_model():
     assert all("frames" in cb.args and "player" in cb.args for cb in callbacks)
 
 
+def test_callback_is_one_file_with_list_arguments():
+    v = SchematicView(state=create_state())
+    assert v.callback_args["multi"] == [v.sources[g] for g, kind, _ in GROUPS if kind != "circle"]
+    assert v.callback_args["flat"] == [v.sources[g] for g, kind, _ in GROUPS if kind == "circle"]
+    assert "for (const src of multi)" in ANIMATE_JS and "for (const src of flat)" in ANIMATE_JS
+
+
 @pytest.mark.skipif(shutil.which("node") is None, reason="node not installed")
-def test_browser_callback_matches_python(profiled):
+def test_browser_callback_matches_python(state):
     """Run the view's JS callback in node with plain objects standing in for the Bokeh models."""
-    s = create_state()
-    v = SchematicView(s)
-    s.result = profiled  # road profile drawn
-    assert v.drawing.road_s.size == N_ROAD_SAMPLES
+    v = SchematicView(state=state)
+    assert v.drawing.road_s.size == N_ROAD_SAMPLES  # the bump: road profile drawn
     k, mag = 52, 7.5
 
     def data(src):
         return {key: (val.tolist() if isinstance(val, np.ndarray) else [x.tolist() if isinstance(x, np.ndarray) else x for x in val])
                 for key, val in src.data.items()}
 
-    names = ["frames", "geom", "jac", "meta"] + [f"src_{g}" for g, _, _ in GROUPS]
-    sources = [v.frames_source, v.geometry_source, v.jacobian_source, v.meta_source] + [v.sources[g] for g, _, _ in GROUPS]
-    objs = {n: {"data": data(src)} for n, src in zip(names, sources)}
+    # the same argument names and lists the view binds, with plain objects for the models
+    plain = {"player": {"value": k}, "slider": {"value": mag}, "label": {"text": ""}}
+    objs = {}
+    for name, value in v.callback_args.items():
+        if name in plain:
+            objs[name] = plain[name]
+        elif isinstance(value, list):
+            objs[name] = [{"data": data(src)} for src in value]
+        else:
+            objs[name] = {"data": data(value)}
+    names = list(objs)
     script = (
         f"const objs = {json.dumps(objs)};\n"
-        "for (const o of Object.values(objs)) { o.change = {emit() {}}; }\n"
-        f"const player = {{value: {k}}}, slider = {{value: {mag}}}, label = {{text: ''}};\n"
-        f"const cb = new Function('player', 'slider', 'label', {', '.join(repr(n) for n in names)}, {json.dumps(v.js_code)});\n"
-        f"cb(player, slider, label, {', '.join(f'objs[{n!r}]' for n in names)});\n"
-        "const out = {label: label.text};\n"
-        f"for (const g of {json.dumps([g for g, _, _ in GROUPS])}) {{ const d = objs['src_' + g].data; out[g] = d.ys || d.y; }}\n"
-        "console.log(JSON.stringify(out));\n"
+        "for (const o of Object.values(objs).flat()) { o.change = {emit() {}}; }\n"
+        f"const cb = new Function({', '.join(json.dumps(n) for n in names)}, {json.dumps(ANIMATE_JS)});\n"
+        f"cb({', '.join(f'objs[{json.dumps(n)}]' for n in names)});\n"
+        "console.log(JSON.stringify(objs));\n"
     )
     run = subprocess.run(["node", "-"], input=script, capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
-    assert out["label"] == f"t = {k / FPS:.2f} s"
+    assert out["label"]["text"] == f"t = {k / FPS:.2f} s"
+    where = {id(src): (name, i) for name in ("multi", "flat") for i, src in enumerate(v.callback_args[name])}
     ref = glyph_data(v.drawing, v.frames.values[k].astype(float), mag)
     for group, kind, _ in GROUPS:
+        name, i = where[id(v.sources[group])]
+        got = out[name][i]["data"]
         if kind == "circle":
-            assert np.allclose(out[group], ref[group]["y"], atol=1e-5)
+            assert np.allclose(got["y"], ref[group]["y"], atol=1e-5)
         else:
-            assert len(out[group]) == len(ref[group]["ys"])
-            for a, b in zip(out[group], ref[group]["ys"]):
+            assert len(got["ys"]) == len(ref[group]["ys"])
+            for a, b in zip(got["ys"], ref[group]["ys"]):
                 assert np.allclose(a, b, atol=1e-5), group

@@ -1,4 +1,4 @@
-"""Shared look of every plot: one colour per body, solid = variant A, dashed = variant B."""
+"""Shared look of every plot: figures, line styles (solid = variant A, dashed = variant B), trace decimation."""
 
 from __future__ import annotations
 
@@ -6,37 +6,29 @@ import numpy as np
 from bokeh.models import ColumnDataSource, HoverTool
 from bokeh.plotting import figure
 
-BODY_COLOURS = {
-    "ch": "#1f5fbf",  # chassis: blue shades as in the paper's Fig 6
-    "c": "#2ca02c",  # cabin: green
-    "s": "#ff7f0e",  # seat: orange
-    "w1": "#222222",
-    "w2": "#8c564b",
-    "w3": "#9467bd",
-    "b": "#17becf",
-    "road": "#7f7f7f",
-}
+from .palette import BODY_COLORS, PART_COLORS, SLOT_COLORS  # noqa: F401  (re-exported for the views)
+
 DASH = {"A": "solid", "B": "dashed"}
 WIDTH = {"A": 2.0, "B": 2.4}
 
 
-def colour_of(output: str) -> str:
+def color_of(output: str) -> str:
     """Colour of an output by the body it belongs to (z_w2 → wheel 2, a_z_s → seat...)."""
     name = output.split("_", 1)[1] if output.startswith(("v_", "a_")) else output
     for key in ("w1", "w2", "w3"):
         if key in name:
-            return BODY_COLOURS[key]
+            return BODY_COLORS[key]
     if name.startswith("F_t"):
-        return BODY_COLOURS["w" + name[-1]]
+        return BODY_COLORS["w" + name[-1]]
     if name in ("z_ch", "th_ch") or name.startswith("z_ch_"):
-        return BODY_COLOURS["ch"]
+        return BODY_COLORS["ch"]
     if name in ("z_c", "th_c"):
-        return BODY_COLOURS["c"]
+        return BODY_COLORS["c"]
     if name == "z_s":
-        return BODY_COLOURS["s"]
+        return BODY_COLORS["s"]
     if name.startswith("u"):
-        return BODY_COLOURS["road"]
-    return BODY_COLOURS["b"]
+        return BODY_COLORS["road"]
+    return BODY_COLORS["b"]
 
 
 def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, height: int = 230, **kwargs):
@@ -61,3 +53,25 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
 def empty_trace() -> ColumnDataSource:
     """A line's data source, empty until the first result arrives."""
     return ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+
+
+def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tuple[np.ndarray, np.ndarray]:
+    """Min-max decimation that keeps every peak: at most ``max_points`` samples.
+
+    Each of max_points/2 buckets contributes its smallest and largest sample,
+    in time order.  Returned as float32: a 25,001-sample trace travels to the
+    browser as ~6 KB instead of 400 KB.
+    """
+    t = np.asarray(t)
+    y = np.asarray(y)
+    n = t.size
+    if n <= max_points:
+        return t.astype(np.float32), y.astype(np.float32)
+    buckets = max_points // 2
+    size = -(-n // buckets)
+    pad = buckets * size - n
+    yp = np.concatenate([y, np.full(pad, y[-1])]).reshape(buckets, size)
+    base = np.arange(buckets) * size
+    i_min, i_max = base + yp.argmin(axis=1), base + yp.argmax(axis=1)
+    idx = np.unique(np.minimum(np.concatenate([i_min, i_max, [0, n - 1]]), n - 1))
+    return t[idx].astype(np.float32), y[idx].astype(np.float32)

@@ -66,7 +66,7 @@ PROBE_JS = """(name) => {
   requestAnimationFrame(tick);
 }"""
 
-#: The schematic's glyph sources (no names in schematic.py): found by their columns and part names.
+#: The schematic's glyph sources (no names in dashboard/views/schematic/): found by their columns and part names.
 SCHEMATIC_JS = """() => {
   const d = Bokeh.documents[0];
   let bodies = null, wheels = null, label = null;

@@ -1,0 +1,217 @@
+"""The animated side view: the pure drawing and frames, pushed to Bokeh once per result.
+
+Animation runs in the browser: the frames (one frame vector per frame,
+float32) are pushed once per result change; a ``pn.widgets.Player`` and the
+magnification slider trigger one JS callback (``animate.js``) that recomputes
+every glyph's height from them.  Python only pushes again when the result,
+the variant or the selected mode changes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import panel as pn
+import param
+from bokeh.models import ColumnDataSource, DataRange1d, Label
+from bokeh.plotting import figure
+
+from model.variants import VARIANTS
+
+from ...state import SessionState
+from .frames import FPS, Frames, frame_label, glyph_data, mode_index, schematic_frames
+from .geometry import GROUND_DEPTH, GROUPS, TOP, Drawing
+
+__all__ = ["SchematicView", "ANIMATE_JS", "PLAYER_INTERVAL_MS"]
+
+PLAYER_INTERVAL_MS = 33  # ≥ 30 frames/s on screen
+#: The browser callback, read once (see the file for the arguments it is bound to).
+ANIMATE_JS = Path(__file__).with_name("animate.js").read_text(encoding="utf-8")
+_HEIGHT = 380
+
+
+def _sparse(J: np.ndarray) -> dict:
+    """The nonzero entries of the kinematic rows: a few hundred instead of vertices × columns."""
+    v, c = np.nonzero(J)
+    return {"v": v.astype(np.int32), "c": c.astype(np.int32), "w": J[v, c].astype(np.float32)}
+
+
+class SchematicView(pn.viewable.Viewer):
+    """Animated, to-scale side view of the variant chosen by ``state.schematic_variant``.
+
+    Shows the time response of the last result, or one cycle of
+    ``state.selected_mode`` when that is set and in the result.
+    """
+
+    state = param.ClassSelector(class_=SessionState, doc="the session's state")
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        state = self.state
+        self.drawing: Drawing | None = None
+        self.frames: Frames | None = None
+        self.variant: str | None = None
+
+        self.sources = {group: ColumnDataSource(data) for group, data in glyph_data(None).items()}
+        self.frames_source = ColumnDataSource({"f": np.zeros(0, np.float32)})
+        self.geometry_source = ColumnDataSource({"y0": np.zeros(0, np.float32)})
+        self.jacobian_source = ColumnDataSource(_sparse(np.zeros((0, 0))))
+        self.meta_source = ColumnDataSource({"ncol": [0], "nframe": [0], "t0": [0.0], "dt": [1.0 / FPS], "mode": [0]})
+        self.box_source = ColumnDataSource({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
+        self.time_label = Label(x=10, y=10, x_units="screen", y_units="screen", text="no result",
+                                text_font_size="12pt", text_color="#333333")
+        self.figure = self._make_figure()
+
+        self.player = pn.widgets.Player(label="time", start=0, end=1, value=0, interval=PLAYER_INTERVAL_MS,
+                                        loop_policy="loop", show_loop_controls=True, show_value=False,
+                                        sizing_mode="stretch_width", height=100)
+        self.magnification = pn.widgets.FloatSlider.from_param(
+            state.param.magnification, label="Magnification (×)", start=0.5, end=50.0, step=0.5, sizing_mode="stretch_width")
+        self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"},
+                                                  value=state.schematic_variant)
+        self.caption = pn.pane.Markdown("", sizing_mode="stretch_width", styles={"font-size": "0.85em"}, margin=(0, 10))
+
+        # the sources go to the callback as two lists, looped over in animate.js
+        self.callback_args = {
+            "player": self.player, "slider": self.magnification, "frames": self.frames_source,
+            "geom": self.geometry_source, "jac": self.jacobian_source, "meta": self.meta_source, "label": self.time_label,
+            "multi": [self.sources[g] for g, kind, _ in GROUPS if kind != "circle"],
+            "flat": [self.sources[g] for g, kind, _ in GROUPS if kind == "circle"],
+        }
+        self.player.jscallback(args=self.callback_args, value=ANIMATE_JS)
+        self.magnification.jscallback(args=self.callback_args, value=ANIMATE_JS)
+
+        self.toggle.param.watch(self._on_toggle, "value")
+        state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
+        self._layout = pn.Column(
+            pn.pane.Bokeh(self.figure, sizing_mode="stretch_width", height=_HEIGHT),
+            self.player,
+            pn.Row(self.magnification, self.toggle, sizing_mode="stretch_width"),
+            self.caption,
+            sizing_mode="stretch_width",
+        )
+        self.refresh()
+
+    # -- figure --------------------------------------------------------------
+    def _make_figure(self):
+        x_range, y_range = DataRange1d(range_padding=0.02), DataRange1d(range_padding=0.02)
+        fig = figure(height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
+                     x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
+                     toolbar_location="right", title="", x_axis_label="−s: distance ahead of the front axle (m) → driving direction",
+                     y_axis_label="height (m)")
+        fig.toolbar.logo = None
+        fig.toolbar.autohide = True
+        fig.grid.grid_line_alpha = 0.25
+        # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
+        box = fig.scatter("x", "y", source=self.box_source, alpha=0, size=0)
+        x_range.renderers = [box]
+        y_range.renderers = [box]
+        self.renderers = {}
+        for group, kind, style in GROUPS:
+            src = self.sources[group]
+            if kind == "patches":
+                self.renderers[group] = fig.patches("xs", "ys", source=src, **style)
+            elif kind == "multi_line":
+                self.renderers[group] = fig.multi_line("xs", "ys", source=src, **style)
+            else:
+                self.renderers[group] = fig.circle("x", "y", radius="r", source=src, **style)
+        fig.add_layout(self.time_label)
+        return fig
+
+    # -- reactions -------------------------------------------------------------
+    def _on_toggle(self, event) -> None:
+        if self.state.schematic_variant != event.new:
+            self.state.schematic_variant = event.new
+
+    def _on_state(self, *events) -> None:
+        """One handler for result, variant and mode changes (one call per batch of them)."""
+        changed = {e.name for e in events}
+        if self.toggle.value != self.state.schematic_variant:
+            self.toggle.value = self.state.schematic_variant
+        mode = mode_index(self.state.result, self.state.selected_mode)
+        if mode is not None and mode[0] != self._chosen_variant():
+            if changed == {"schematic_variant"}:
+                self.state.selected_mode = None  # the user picked the other variant: back to its time response
+            else:
+                # a mode of the other compared variant: the schematic draws that variant, and the toggle says so
+                self.state.schematic_variant = "A" if mode[0] == self.state.result.order[0] else "B"
+            return  # the nested change refreshes
+        self.refresh()
+
+    def _chosen_variant(self) -> str | None:
+        result = self.state.result
+        if result is None:
+            return None
+        order = tuple(result.order)
+        return order[1] if self.state.schematic_variant == "B" and len(order) > 1 else order[0]
+
+    # -- rebuild ---------------------------------------------------------------
+    def refresh(self) -> None:
+        """Rebuild the drawing and frames from the state and push them (one hold)."""
+        result = self.state.result
+        draw, frames = None, None
+        if result is not None:
+            order = tuple(result.order)
+            self.toggle.options = {f"A: {order[0]}": "A", f"B: {order[-1]}": "B"}
+            self.variant = self._chosen_variant()
+            draw, frames = schematic_frames(result, self.variant, self.state.selected_mode)
+        self.drawing, self.frames = draw, frames
+        self._push()
+
+    def _push(self) -> None:
+        draw, frames = self.drawing, self.frames
+        n = frames.n if frames is not None else 0
+        k = self.player.value if 0 <= self.player.value < n else 0
+        frame = frames.values[k].astype(float) if n else None
+        data = glyph_data(draw, frame, float(self.state.magnification))
+        with pn.io.hold():
+            if self.player.value != k:
+                self.player.value = k
+            self.player.end = max(n - 1, 1)
+            for group, _, _ in GROUPS:
+                self.sources[group].data = data[group]
+            if draw is not None:
+                self.geometry_source.data = {"y0": draw.y0.astype(np.float32)}
+                self.jacobian_source.data = _sparse(draw.J)
+                x0, x1, y0, y1 = draw.extent
+                self.box_source.data = {"x": [x0, x1], "y": [y0, y1]}
+            else:
+                self.geometry_source.data = {"y0": np.zeros(0, np.float32)}
+                self.jacobian_source.data = _sparse(np.zeros((0, 0)))
+            self.frames_source.data = {"f": frames.values.ravel() if n else np.zeros(0, np.float32)}
+            self.meta_source.data = {
+                "ncol": [draw.n_cols if draw is not None else 0],
+                "nframe": [n],
+                "t0": [frames.t0 if frames is not None else 0.0],
+                "dt": [frames.dt if frames is not None else 1.0 / FPS],
+                "mode": [1 if frames is not None and frames.mode else 0],
+            }
+            self.time_label.text = frame_label(frames, k)
+            self.figure.title.text = frames.title if frames is not None else "Side view (no result yet)"
+            self.caption.object = self._caption(draw, frames)
+
+    def _caption(self, draw: Drawing | None, frames: Frames | None) -> str:
+        if draw is None:
+            return "No valid result yet: the side view appears once both variants are solved."
+        road = ("the road profile moving under the truck" if draw.road_s.size
+                else "straight segments through the road heights u1–u3 under the axles")
+        kind = "one cycle of the selected mode (road flat)" if frames is not None and frames.mode else "the time response"
+        return (f"**{draw.variant}** — {VARIANTS[draw.variant].description}. To scale, one side; front axle at 0, "
+                f"driving to the right. Shows {kind}; road: {road}. Vertical displacements × magnification, "
+                "horizontal positions fixed (small angles). Springs blue, dampers red, walking beam green.")
+
+    @property
+    def payload_bytes(self) -> int:
+        """Bytes of the numeric arrays pushed per update (frames, geometry, glyphs)."""
+        total = 0
+        for src in [self.frames_source, self.geometry_source, self.jacobian_source, *self.sources.values()]:
+            for value in src.data.values():
+                if isinstance(value, np.ndarray):
+                    total += value.nbytes
+                elif isinstance(value, list):
+                    total += sum(v.nbytes for v in value if isinstance(v, np.ndarray))
+        return total
+
+    def __panel__(self):
+        return self._layout
