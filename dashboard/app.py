@@ -36,12 +36,11 @@ ABOUT = (
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
-
     def __init__(self, state: SessionState | None = None):
         self.state = state if state is not None else create_state()
         s = self.state
         self.controls = Controls(state=s)
-        self.schematic = SchematicView(s)
+        self.schematic = SchematicView(state=s)
         # only the first tab is on screen at start; the others draw when first shown
         self.time_response = TimeResponseView(state=s, active=True)
         self.tire_loads = TireLoadsView(state=s, active=False)
@@ -60,7 +59,6 @@ class App:
             ("Export / files", self.export),
         )
         self.tab_views = tuple(view if isinstance(view, TabView) else None for _, view in pages)
-        self.COMFORT_TAB = self.tab_views.index(self.comfort)
         self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
         s.param.watch(self._show_error, "error")
         self.tabs = pn.Tabs(

@@ -10,7 +10,6 @@ the last valid :attr:`SessionState.result` on screen.
 from __future__ import annotations
 
 import json
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -22,26 +21,32 @@ from model import (
     PRESETS,
     VARIANT_NAMES,
     Bump,
+    RandomRoad,
     TruckParameters,
     axle_positions,
     build_model,
-    bump_inputs,
-    random_road_inputs,
+    load_road_csv,
     simulate,
+    speed_sweep,
     time_grid,
 )
-from model.comfort import MIN_SAMPLE_RATE_HZ, apply_weighting, ride_comfort
+from model.comfort import ride_comfort
+from model.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
 from model.loads import StaticLoads, static_axle_loads, tire_load_report
-from model.road import RoadCSV, load_road_csv
-from model.stochastic import speed_sweep
 
-__all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES"]
+__all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES",
+           "FREQUENCIES_HZ", "FREQUENCY_OUTPUTS", "SWEEP_SPEEDS", "RANDOM_ROAD_LENGTH"]
 
 DEFAULT_VALUES: dict[str, float] = {spec.name: spec.default for spec in PARAMETER_SPECS}
 QUANTITY_PREFIX = {"displacement": "", "velocity": "v_", "acceleration": "a_"}
 #: Frequency grid of every frequency plot (Hz).
 FREQUENCIES_HZ = np.logspace(np.log10(0.1), np.log10(50.0), 1000)  # fine enough for the axle-delay ripple
 FREQUENCY_OUTPUTS = ("z_ch", "th_ch", "z_c", "a_z_c", "z_s", "a_z_s", "z_w1", "z_w2", "z_w3", "F_t1", "F_t2", "F_t3")
+#: Speeds of the comfort sweep (m/s).
+SWEEP_SPEEDS = np.linspace(1.0, 30.0, 50)
+#: Length of the session's random road (m): covers the longest run (40 m/s for 120 s),
+#: so one seed is one road at every speed and duration.
+RANDOM_ROAD_LENGTH = 5000.0
 
 
 @dataclass
@@ -66,9 +71,8 @@ class Result:
     variants: dict[str, VariantResult]
     order: tuple[str, str]
     speed: float
+    road: object  # the model.road object the run was driven with (the schematic and the sweep use it)
     road_label: str
-    road_profile: tuple[np.ndarray, np.ndarray] | None  # (s, z) in distance, for the schematic
-    start_time: float
     compute_ms: float = 0.0
     extras: dict = field(default_factory=dict)
 
@@ -110,11 +114,11 @@ class SessionState(param.Parameterized):
     comfort_threshold = param.Selector(default=0.63, objects=[0.315, 0.63, 1.0, 1.6, 2.5],
                                        doc="seat a_w limit for the highest acceptable speed [m/s²] (ISO 2631-1 Annex C class edges)")
     exposure_hours = param.Number(8.0, bounds=(0.1, 24.0), doc="daily exposure for A(8) and the dose extrapolation [h]")
-    route_length = param.Number(10.0, bounds=(0.1, 1000.0), doc="route length of the random-road sweep: travel time = length / speed sets VDV and MSDV [km]")
+    route_length_km = param.Number(10.0, bounds=(0.1, 1000.0), doc="route length of the random-road sweep: travel time = length / speed sets VDV and MSDV [km]")
 
     error = param.String(default="", doc="message of the last rejected input ('' when all is valid)")
     result = param.Parameter(default=None, doc="last valid Result")
-    road_csv = param.Parameter(default=None, doc="uploaded RoadCSV")
+    road_csv = param.Parameter(default=None, doc="uploaded road file: a model.road.ProfileRoad or TimeRoad")
 
     def __init__(self, **params):
         super().__init__(**params)
@@ -192,24 +196,17 @@ class SessionState(param.Parameterized):
         }
 
     # -- solving -------------------------------------------------------------
-    def _road(self, parameters: TruckParameters, t: np.ndarray):
-        positions = axle_positions(parameters)
+    def _road(self):
+        """The road object of the current widgets, and its label."""
         if self.road == "bump":
-            bump = Bump(self.bump_height, self.ramp_length, self.plateau_length)
-            s = np.linspace(-2.0, bump.length + 2.0, 200)
-            profile = (s + self.speed * self.start_time, bump.height_at(s))  # axle 1 is at profile distance v·t
-            label = f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
-            return bump_inputs(t, bump, self.speed, positions, self.start_time), profile, label
+            bump = Bump(self.bump_height, self.ramp_length, self.plateau_length, start=self.speed * self.start_time)
+            return bump, f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
         if self.road == "ISO 8608 random":
-            u, s, z = random_road_inputs(t, self.road_class, self.speed, positions, seed=self.road_seed)
-            lead = positions[-1]
-            return u, (s - lead, z), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
-        road: RoadCSV | None = self.road_csv
-        if road is None:
+            return RandomRoad(self.road_class, self.road_seed, RANDOM_ROAD_LENGTH), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
+        if self.road_csv is None:
             raise ValueError("no road CSV uploaded yet: upload one under Export / files, or choose the bump")
-        u = road.inputs(t, self.speed, positions)
-        profile = (road.x, road.heights) if road.kind == "distance" else None
-        return u, profile, f"uploaded {road.kind} CSV"
+        kind = "distance" if hasattr(self.road_csv, "height_at") else "time"
+        return self.road_csv, f"uploaded {kind} CSV"
 
     @param.depends("values", "variant_a", "variant_b", "road", "bump_height", "ramp_length", "plateau_length",
                    "speed", "start_time", "road_class", "road_seed", "duration", "dt", "road_csv", watch=True)
@@ -229,7 +226,8 @@ class SessionState(param.Parameterized):
     def _solve(self) -> Result:
         parameters = TruckParameters(**self.values)
         t = time_grid(self.duration, float(self.dt))
-        u, profile, label = self._road(parameters, t)
+        road, label = self._road()
+        u = road.inputs(t, self.speed, axle_positions(parameters))
         variants: dict[str, VariantResult] = {}
         for name in dict.fromkeys((self.variant_a, self.variant_b)):
             model = build_model(parameters, name)
@@ -242,8 +240,7 @@ class SessionState(param.Parameterized):
             sim.prefetch(drawn)
             if not all(np.all(np.isfinite(sim[n])) for n in drawn) or not np.all(np.isfinite(freq.combined)):
                 raise ArithmeticError(f"{name}: the response is not finite for these parameters")
-        return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed),
-                      label, profile, float(self.start_time))
+        return Result(parameters.values(), t, u, variants, (self.variant_a, self.variant_b), float(self.speed), road, label)
 
     # -- comfort and loads (computed on demand: they are not needed for every slider move) --
     def comfort(self) -> dict:
@@ -261,54 +258,29 @@ class SessionState(param.Parameterized):
                 out[name] = {
                     "ride": ride_comfort(result.t, a, exposure_hours=self.exposure_hours),
                     "a_wk": apply_weighting("Wk", a, 1.0 / dt),
-                    "tires": tire_load_report(vr.simulation, vr.static_loads),
+                    "tires": self.tire_loads()[name],
                 }
             result.extras[key] = out
         return result.extras[key]
 
-    def sweep(self):
-        """Speed sweep of both variants on the current road (the bump, or the ISO class otherwise)."""
+    def tire_loads(self) -> dict:
+        """Per variant: the tire-load report of the result shown (min/max/r.m.s., DLC, lift-off)."""
         result = self.result
-        road = Bump(self.bump_height, self.ramp_length, self.plateau_length) if self.road == "bump" else self.road_class
-        key = ("sweep", self.comfort_threshold, str(road), self.route_length)
+        if "tires" not in result.extras:
+            result.extras["tires"] = {name: tire_load_report(vr.simulation, vr.static_loads) for name, vr in result.variants.items()}
+        return result.extras["tires"]
+
+    def sweep(self):
+        """Speed sweep of both variants on the road of the result shown (a time-history road has none)."""
+        result = self.result
+        key = ("sweep", self.comfort_threshold, self.route_length_km)
         if key not in result.extras:
             result.extras[key] = speed_sweep(TruckParameters(**result.parameters), variants=tuple(result.variants),
-                                             speeds=SWEEP_SPEEDS, road=road, comfort_threshold=self.comfort_threshold,
-                                             route_length_m=1e3 * self.route_length)
+                                             speeds=SWEEP_SPEEDS, road=result.road, comfort_threshold=self.comfort_threshold,
+                                             route_length=1e3 * self.route_length_km)
         return result.extras[key]
-
-
-#: Speeds of the comfort sweep (m/s).
-SWEEP_SPEEDS = np.linspace(1.0, 30.0, 50)
 
 
 def create_state(**params) -> SessionState:
     """A fresh state for one browser session (the factory every session calls)."""
     return SessionState(**params)
-
-
-def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tuple[np.ndarray, np.ndarray]:
-    """Min-max decimation that keeps every peak: at most ``max_points`` samples.
-
-    Each of max_points/2 buckets contributes its smallest and largest sample,
-    in time order.  Returned as float32: a 25,001-sample trace travels to the
-    browser as ~6 KB instead of 400 KB.
-    """
-    t = np.asarray(t)
-    y = np.asarray(y)
-    n = t.size
-    if n <= max_points:
-        return t.astype(np.float32), y.astype(np.float32)
-    buckets = max_points // 2
-    size = -(-n // buckets)
-    pad = buckets * size - n
-    yp = np.concatenate([y, np.full(pad, y[-1])]).reshape(buckets, size)
-    base = np.arange(buckets) * size
-    i_min, i_max = base + yp.argmin(axis=1), base + yp.argmax(axis=1)
-    idx = np.unique(np.minimum(np.concatenate([i_min, i_max, [0, n - 1]]), n - 1))
-    return t[idx].astype(np.float32), y[idx].astype(np.float32)
-
-
-def finite_or_none(x: float) -> float | None:
-    """A display value: None instead of NaN/inf."""
-    return float(x) if x is not None and math.isfinite(x) else None

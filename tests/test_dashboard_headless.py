@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from dashboard.app import App
-from dashboard.state import FREQUENCIES_HZ, create_state, decimate_minmax
+from dashboard.state import FREQUENCIES_HZ, create_state
+from dashboard.views.style import decimate_minmax
 from dashboard.views.export import traces_csv
-from model import Bump, TruckParameters, axle_positions, build_model, bump_inputs, simulate, time_grid
+from model import Bump, TruckParameters, axle_positions, build_model, simulate, time_grid
 
 
 @pytest.fixture
@@ -28,7 +29,7 @@ def direct(variant: str, duration=25.0, dt=0.002, speed=5.0, **changes):
     """The model called directly, as a script would, with the dashboard's default road."""
     p = TruckParameters(**changes)
     t = time_grid(duration, dt)
-    u = bump_inputs(t, Bump(0.1, 1.0, 1.0), speed, axle_positions(p), 1.0)
+    u = Bump(0.1, 1.0, 1.0, start=speed).inputs(t, speed, axle_positions(p))
     return t, simulate(build_model(p, variant), t, u)
 
 
@@ -240,7 +241,7 @@ def test_comfort_view_matches_model(app):
     from model import apply_weighting, ride_comfort, speed_sweep, static_axle_loads
     from dashboard.state import SWEEP_SPEEDS
 
-    app.tabs.active = app.COMFORT_TAB
+    app.tabs.active = app.tab_views.index(app.comfort)
     view = app.comfort
     t, r = direct("9dof")
     ride = ride_comfort(t, r["a_z_s"])
@@ -251,7 +252,22 @@ def test_comfort_view_matches_model(app):
     sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0))
     np.testing.assert_allclose(view.sweep_sources["B"].data["aw"], sweep["9dof"].a_w, rtol=1e-9)
     np.testing.assert_allclose(view.sweep_sources["A"].data["dlc"], sweep["8dof"].worst_dlc, rtol=1e-9)
-    assert sweep["9dof"].limit.message in view.sweep_text.object
+    limit = sweep["9dof"].limit
+    assert f"{limit.speed:.3g} m/s" in view.sweep_text.object and limit.limited_by in view.sweep_text.object
+
+
+def test_sweep_uses_the_road_of_the_result_shown(app):
+    """After a rejected road choice the plots keep the bump, and so does the speed sweep."""
+    from model import speed_sweep
+    from dashboard.state import SWEEP_SPEEDS
+
+    app.state.road = "uploaded CSV"  # nothing uploaded: rejected, the bump result stays
+    assert "no road CSV" in app.state.error
+    assert isinstance(app.state.result.road, Bump)
+    show(app, app.comfort)
+    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0))
+    np.testing.assert_allclose(app.comfort.sweep_sources["B"].data["aw"], sweep["9dof"].a_w, rtol=1e-9)
+    assert "the bump" in app.comfort.sweep_text.object
 
 
 def test_comfort_view_is_lazy_and_follows_road_class(app):
@@ -262,7 +278,7 @@ def test_comfort_view_is_lazy_and_follows_road_class(app):
     app.state.road = "ISO 8608 random"
     assert not any(k[0] == "sweep" for k in app.state.result.extras)
     app.state.road_class = "D"
-    app.tabs.active = app.COMFORT_TAB
+    app.tabs.active = app.tab_views.index(app.comfort)
     sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road="D")
     np.testing.assert_allclose(app.comfort.sweep_sources["A"].data["aw"], sweep["8dof"].a_w, rtol=1e-9)
     assert "class D" in app.comfort.sweep_text.object

@@ -8,14 +8,34 @@ import numpy as np
 import panel as pn
 from bokeh.models import BoxAnnotation, ColumnDataSource, Label, Legend, LegendItem, Range1d, Span
 
+from model import Bump, DistanceRoad, RandomRoad
 from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 
-from ..state import SWEEP_SPEEDS, decimate_minmax
+from ..state import SWEEP_SPEEDS
 from .base import TabView
-from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
+from .style import DASH, SLOT_COLORS, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
 
-SLOT_COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
-BAND_COLOURS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
+BAND_COLORS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
+
+
+def limit_text(limit, speeds) -> str:
+    """The highest acceptable speed of a sweep in words."""
+    if limit.speed is None:
+        return f"Not acceptable even at the lowest swept speed {speeds[0]:g} m/s ({limit.limited_by})."
+    if limit.limited_by == "none within the sweep":
+        return f"Acceptable up to the highest swept speed, {speeds[-1]:g} m/s (the limit lies above)."
+    return (f"Highest acceptable speed about {limit.speed:.3g} m/s ({3.6 * limit.speed:.3g} km/h), "
+            f"limited by {limit.limited_by}.")
+
+
+def sweep_road_text(road, route_length_km: float) -> str:
+    """What the sweep drove on."""
+    if isinstance(road, RandomRoad):
+        return (f"ISO 8608 class {road.road_class} (r.m.s. from the road PSD; VDV and MSDV over a "
+                f"{route_length_km:g} km route)")
+    if isinstance(road, Bump):
+        return "the bump (axle 1 meets it 1 s after the start at every speed)"
+    return "the uploaded profile (axle 1 meets its start 1 s after the start at every speed)"
 
 
 class ComfortView(TabView):
@@ -34,12 +54,12 @@ class ComfortView(TabView):
         for slot in ("A", "B"):
             src = empty_trace()
             self.sources[(slot, "a_wk")] = src
-            r = self.weighted.line("x", "y", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=WIDTH[slot] - 0.8, name=f"{slot} Wk seat")
+            r = self.weighted.line("x", "y", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=WIDTH[slot] - 0.8, name=f"{slot} Wk seat")
             w_items.append(LegendItem(label=slot, renderers=[r]))
             for axle in (1, 2, 3):
                 src = empty_trace()
                 self.sources[(slot, f"F{axle}")] = src
-                r = self.tires.line("x", "y", source=src, color=colour_of(f"F_t{axle}"), line_dash=DASH[slot], line_width=WIDTH[slot] - 0.6,
+                r = self.tires.line("x", "y", source=src, color=color_of(f"F_t{axle}"), line_dash=DASH[slot], line_width=WIDTH[slot] - 0.6,
                                     name=f"{slot} total F_t{axle}")
                 t_items.append(LegendItem(label=f"{slot} axle {axle}", renderers=[r]))
         self.weighted.add_layout(Legend(items=w_items, location="top_right", label_text_font_size="8pt"))
@@ -47,7 +67,7 @@ class ComfortView(TabView):
 
         self.sweep_aw = make_figure("Speed sweep: seat a_w (bands: ISO 2631-1 comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
                                     height=300, y_range=Range1d(0, 2.0))
-        for band, colour in zip(COMFORT_BANDS, BAND_COLOURS):
+        for band, colour in zip(COMFORT_BANDS, BAND_COLORS):
             top = band.upper if np.isfinite(band.upper) else 100.0
             self.sweep_aw.add_layout(BoxAnnotation(bottom=band.lower, top=top, fill_color=colour, fill_alpha=0.9, level="underlay"))
             self.sweep_aw.add_layout(Label(x=4, y=band.lower, x_units="screen", text=band.label, text_font_size="8pt", text_color="#555"))
@@ -62,8 +82,8 @@ class ComfortView(TabView):
         for slot in ("A", "B"):
             src = ColumnDataSource(dict(x=np.zeros(0), aw=np.zeros(0), dlc=np.zeros(0)))
             self.sweep_sources[slot] = src
-            r = self.sweep_aw.line("x", "aw", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} a_w")
-            self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLOURS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} DLC")
+            r = self.sweep_aw.line("x", "aw", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} a_w")
+            self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} DLC")
             a_items.append(LegendItem(label=slot, renderers=[r]))
         self.sweep_legend = Legend(items=a_items, location="top_right", label_text_font_size="9pt")
         self.sweep_aw.add_layout(self.sweep_legend)
@@ -71,9 +91,9 @@ class ComfortView(TabView):
         self.controls = pn.Row(
             pn.widgets.Select.from_param(self.state.param.comfort_threshold, label="comfort limit a_w [m/s²]", width=220),
             pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, label="daily exposure [h]", width=160),
-            pn.widgets.FloatInput.from_param(self.state.param.route_length, label="route length (random road) [km]", width=200),
+            pn.widgets.FloatInput.from_param(self.state.param.route_length_km, label="route length (random road) [km]", width=200),
         )
-        self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours", "route_length"])
+        self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours", "route_length_km"])
         self.schedule()
 
     def _update(self, *_) -> None:
@@ -131,6 +151,9 @@ class ComfortView(TabView):
         result = self.state.result
         if result is None:
             return
+        if not isinstance(result.road, DistanceRoad):
+            self.sweep_text.object = "Speed sweep: a time-history road is the same at every speed, so it has no speed sweep."
+            return
         try:
             sweep = self.state.sweep()
         except ValueError as err:
@@ -138,8 +161,6 @@ class ComfortView(TabView):
             return
         slots = {"A": result.a, "B": result.b}
         with pn.io.hold():
-            road = ("the bump" if self.state.road == "bump" else
-                    f"ISO 8608 class {self.state.road_class} (r.m.s. from the road PSD; VDV and MSDV over a {self.state.route_length:g} km route)")
             lines = []
             top = 0.0
             for slot, vr in slots.items():
@@ -147,11 +168,12 @@ class ComfortView(TabView):
                 self.sweep_sources[slot].data = dict(x=vs.speeds, aw=vs.a_w, dlc=vs.worst_dlc)
                 self.sweep_legend.items[0 if slot == "A" else 1].label = {"value": f"{slot}: {vr.variant}"}
                 top = max(top, float(np.nanmax(vs.a_w)))
-                lines.append(f"- **{slot}: {vr.variant}**: {vs.limit.message}")
+                lines.append(f"- **{slot}: {vr.variant}**: {limit_text(vs.limit, vs.speeds)}")
             self.sweep_aw.y_range.update(start=0.0, end=max(1.0, min(3.0, 1.1 * top)))
             self.threshold_span.location = self.state.comfort_threshold
             self.sweep_text.object = (
-                f"Speed sweep on {road}, {SWEEP_SPEEDS.size} speeds {SWEEP_SPEEDS[0]:g}-{SWEEP_SPEEDS[-1]:g} m/s, through the frequency domain. "
+                f"Speed sweep on {sweep_road_text(result.road, self.state.route_length_km)}, {SWEEP_SPEEDS.size} speeds "
+                f"{SWEEP_SPEEDS[0]:g}-{SWEEP_SPEEDS[-1]:g} m/s, through the frequency domain. "
                 f"Acceptable = seat a_w below {self.state.comfort_threshold} m/s² and every tire on the ground"
                 " (random road: static − 3σ > 0).\n" + "\n".join(lines)
             )

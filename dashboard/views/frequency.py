@@ -9,7 +9,7 @@ from bokeh.models import ColumnDataSource, Legend, LegendItem
 
 from .base import TabView
 from ..state import FREQUENCIES_HZ, FREQUENCY_OUTPUTS
-from .style import DASH, WIDTH, make_figure
+from .style import DASH, SLOT_COLORS, WIDTH, make_figure
 
 OUTPUT_LABELS = {
     "a_z_s": "seat acceleration a_z_s [m/s² per m]",
@@ -26,7 +26,6 @@ OUTPUT_LABELS = {
     "F_t3": "tire force F_t3 [N/m]",
 }
 INPUTS = {"combined (one road, axle delays at the current speed)": "combined", "road under axle 1": 1, "road under axle 2": 2, "road under axle 3": 3}
-COLOURS = {"A": "#1f5fbf", "B": "#d62728"}
 
 
 class FrequencyView(TabView):
@@ -46,12 +45,12 @@ class FrequencyView(TabView):
         for slot in ("A", "B"):
             src = ColumnDataSource(dict(x=FREQUENCIES_HZ.astype(np.float32), mag=np.zeros(FREQUENCIES_HZ.size, np.float32), ph=np.zeros(FREQUENCIES_HZ.size, np.float32)))
             self.sources[slot] = src
-            r = self.magnitude.line("x", "mag", source=src, color=COLOURS[slot], line_dash=DASH[slot], line_width=WIDTH[slot], name=slot)
-            self.phase.line("x", "ph", source=src, color=COLOURS[slot], line_dash=DASH[slot], line_width=WIDTH[slot], name=slot)
+            r = self.magnitude.line("x", "mag", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=WIDTH[slot], name=slot)
+            self.phase.line("x", "ph", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=WIDTH[slot], name=slot)
             modes = ColumnDataSource(dict(x=np.zeros(0)))
             self.mode_sources[slot] = modes
             for fig in (self.magnitude, self.phase):
-                fig.vspan(x="x", source=modes, line_color=COLOURS[slot], line_dash=DASH[slot], line_alpha=0.35, line_width=1)
+                fig.vspan(x="x", source=modes, line_color=SLOT_COLORS[slot], line_dash=DASH[slot], line_alpha=0.35, line_width=1)
             items.append(LegendItem(label=slot, renderers=[r]))
         self.legend = Legend(items=items, location="top_right", label_text_font_size="9pt")
         self.magnitude.add_layout(self.legend)
@@ -68,11 +67,11 @@ class FrequencyView(TabView):
             return
         with pn.io.hold():
             for slot, vr in (("A", result.a), ("B", result.b)):
-                H = vr.frequency.response(self.output, self.road_input)
-                mag = np.abs(H)
-                mag = 20 * np.log10(np.maximum(mag, 1e-12)) if self.scale == "dB" else mag
+                fr = vr.frequency
+                mag = fr.magnitude(self.output, self.road_input, db=self.scale == "dB")
+                phase = fr.phase_deg(self.output, self.road_input)
                 self.sources[slot].data = dict(x=FREQUENCIES_HZ.astype(np.float32), mag=mag.astype(np.float32),
-                                               ph=np.degrees(np.unwrap(np.angle(H))).astype(np.float32))
+                                               ph=phase.astype(np.float32))
                 self.mode_sources[slot].data = dict(x=vr.modes.frequency_hz[vr.modes.frequency_hz <= FREQUENCIES_HZ[-1]])
                 self.legend.items[0 if slot == "A" else 1].label = {"value": f"{slot}: {vr.variant}"}
             self.magnitude.yaxis.axis_label = "|H| [dB]" if self.scale == "dB" else "|H|"

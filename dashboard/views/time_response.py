@@ -7,8 +7,8 @@ import panel as pn
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
 from .base import TabView
-from ..state import QUANTITY_PREFIX, decimate_minmax
-from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
+from ..state import QUANTITY_PREFIX
+from .style import DASH, SLOT_COLORS, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -44,7 +44,7 @@ class TimeResponseView(TabView):
                 for slot in ("A", "B"):
                     src = empty_trace()
                     self.sources[(slot, out)] = src
-                    r = fig.line("x", "y", source=src, color=colour_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
+                    r = fig.line("x", "y", source=src, color=color_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
                     items.append((slot, out, r))
             fig.add_layout(Legend(items=[LegendItem(label=f"{s}: {o}", renderers=[r]) for s, o, r in items], location="top_right",
                                   click_policy="hide", label_text_font_size="8pt", spacing=0, padding=2, background_fill_alpha=0.6))

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
 
 from .base import TabView
-from ..state import decimate_minmax
-from .style import empty_trace, DASH, WIDTH, colour_of, make_figure
+from .style import DASH, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
 
 
 class TireLoadsView(TabView):
@@ -27,7 +25,7 @@ class TireLoadsView(TabView):
             for slot in ("A", "B"):
                 src = empty_trace()
                 self.sources[(slot, out)] = src
-                r = fig.line("x", "y", source=src, color=colour_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
+                r = fig.line("x", "y", source=src, color=color_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
                 items.append(LegendItem(label=slot, renderers=[r]))
             fig.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
             self.figures.append(fig)
@@ -57,15 +55,12 @@ class TireLoadsView(TabView):
                 y = sim["F_t2"] - sim["F_t3"] if out == "dF23" else sim[out]
                 x, y = decimate_minmax(result.t, y)
                 src.data = dict(x=x, y=y)
+            reports = self.state.tire_loads()
             for slot, vr in slots.items():
-                sim = vr.simulation
-                static = vr.static_loads.forces
-                cells = []
-                for axle in (1, 2, 3):
-                    F = sim[f"F_t{axle}"]
-                    rms = float(np.sqrt(np.mean(F**2)))
-                    cells.append(f"<td>{static[axle - 1] / 1e3:.1f}</td><td>{rms / 1e3:.2f}</td><td>{F.min() / 1e3:.2f} / {F.max() / 1e3:.2f}</td>")
-                d23 = float(np.sqrt(np.mean((sim["F_t2"] - sim["F_t3"]) ** 2)))
+                rep = reports[vr.variant]
+                cells = [f"<td>{rep.static[i] / 1e3:.1f}</td><td>{rep.dynamic_rms[i] / 1e3:.2f}</td>"
+                         f"<td>{rep.dynamic_min[i] / 1e3:.2f} / {rep.dynamic_max[i] / 1e3:.2f}</td>" for i in range(3)]
+                d23 = rep.imbalance_dynamic_rms * 0.5 * (rep.static[1] + rep.static[2])
                 rows.append(f"<tr><th>{slot}: {vr.variant}</th>{''.join(cells)}<td>{d23 / 1e3:.2f}</td></tr>")
             head = "".join(f"<th>static {a} [kN]</th><th>r.m.s. dyn. {a} [kN]</th><th>min / max dyn. {a} [kN]</th>" for a in (1, 2, 3))
             self.table.object = (
