@@ -19,6 +19,7 @@ import numpy as np
 
 __all__ = [
     "MAX_SPEED",
+    "interval",
     "number",
     "positive",
     "nonnegative",
@@ -36,7 +37,8 @@ __all__ = [
 MAX_SPEED = 100.0
 
 
-def _interval(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+def interval(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+    """An interval as text, e.g. '(0, 100] m/s'."""
     left = "(" if low_open or low == -math.inf else "["
     right = ")" if high_open or high == math.inf else "]"
     lo = "-inf" if low == -math.inf else f"{low:g}"
@@ -56,7 +58,7 @@ def number(value, name: str, unit: str = "", *, low: float = -math.inf, high: fl
 
     ``allow_inf`` admits ``math.inf`` when ``high`` is infinite (an open-ended band edge).
     """
-    allowed = _interval(low, high, low_open, high_open, unit)
+    allowed = interval(low, high, low_open, high_open, unit)
     if isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be a number in {allowed}; got {value!r}")
     try:
@@ -117,7 +119,7 @@ def array(values, name: str, unit: str = "", *, ndim: int | None = 1, shape: tup
         bad = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
         raise ValueError(f"{name} must be finite: {name}[{', '.join(map(str, bad))}] is {a[bad]}")
     if not np.all(_inside(a, low, high, low_open, False)):
-        raise ValueError(f"{name} must be in {_interval(low, high, low_open, False, unit)}")
+        raise ValueError(f"{name} must be in {interval(low, high, low_open, False, unit)}")
     if increasing and a.ndim == 1 and np.any(np.diff(a) <= 0):
         raise ValueError(f"{name} must be strictly increasing")
     return a

@@ -8,11 +8,12 @@ parameter table is printed from it.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import param
+
+from . import _checks
 
 __all__ = [
     "ParameterSpec",
@@ -43,8 +44,7 @@ class ParameterSpec:
 
     def range_text(self) -> str:
         lo, hi = self.bounds
-        left = "(" if self.lower_open else "["
-        return f"{left}{lo:g}, {hi:g}] {self.unit}".rstrip()
+        return _checks.interval(lo, hi, self.lower_open, False, self.unit)
 
 
 _P = ParameterSpec
@@ -109,17 +109,11 @@ GROUPS: tuple[str, ...] = tuple(dict.fromkeys(spec.group for spec in PARAMETER_S
 
 def _check_value(spec: ParameterSpec, value: Any) -> float:
     """Return ``value`` as float or raise ``ValueError`` naming the parameter and its range."""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{spec.name} must be a number in {spec.range_text()}; got {value!r}") from None
     lo, hi = spec.bounds
-    if not math.isfinite(number):
-        raise ValueError(f"{spec.name} must be finite, in {spec.range_text()}; got {number}")
-    below = number <= lo if spec.lower_open else number < lo
-    if below or number > hi:
-        raise ValueError(f"{spec.name} = {number:g} is outside its allowed range {spec.range_text()} ({spec.doc})")
-    return number
+    try:
+        return _checks.number(value, spec.name, spec.unit, low=lo, high=hi, low_open=spec.lower_open)
+    except ValueError as err:
+        raise ValueError(f"{err} ({spec.doc})") from None
 
 
 def check_values(values: dict[str, float], variant: str | None = None) -> None:

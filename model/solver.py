@@ -174,9 +174,7 @@ def simulate(model: TruckModel, t, u, x0=None) -> SimulationResult:
     t, dt = _checks.time_grid(t)
     u = check_road_input(u, t.size)
     n = model.n_states
-    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
-    if x0.shape != (n,) or not np.all(np.isfinite(x0)):
-        raise ValueError(f"x0 must be a finite array of shape ({n},)")
+    x0 = np.zeros(n) if x0 is None else _checks.array(x0, "x0", shape=(n,))
     (Phi, G0, G1), modal = _propagator(model, dt)
     if modal is None:
         forcing = u[:-1] @ G0.T + u[1:] @ G1.T

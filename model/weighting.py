@@ -240,8 +240,7 @@ class WeightingFilter:
         x = np.asarray(x, dtype=float)
         if x.ndim == 0 or x.shape[axis] == 0:
             raise ValueError("x must have at least one sample along axis")
-        if not np.all(np.isfinite(x)):
-            raise ValueError("x must be finite")
+        x = _checks.array(x, "x", "m/s²", ndim=None)
         if self.fir is None:
             return signal.sosfilt(self.sos, x, axis=axis)
         n = x.shape[axis]
