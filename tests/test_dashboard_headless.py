@@ -301,3 +301,17 @@ def test_comfort_with_coarse_time_step_explains_itself(app):
     show(app, app.comfort)
     assert "time step dt of at most 4 ms" in app.state.error
     assert app.state.result.t[1] == pytest.approx(0.01)
+
+
+def test_uploaded_roads_drive_the_sweep(app):
+    """A distance CSV is swept in speed like the bump; a time CSV has no sweep and clears the old one."""
+    s = np.linspace(0.0, 40.0, 201)
+    app.state.load_road_csv(("distance_m,height_m\n" + "\n".join(f"{a},{0.03 * np.sin(a)}" for a in s)).encode())
+    assert app.state.error == ""
+    show(app, app.comfort)
+    app.comfort._refresh_sweep()
+    assert app.comfort.sweep_sources["B"].data["aw"].size == 50 and "uploaded profile" in app.comfort.sweep_text.object
+    app.state.load_road_csv(b"time,u1,u2,u3\n0,0,0,0\n1,0.05,0,0\n2,0,0,0\n30,0,0,0\n")
+    app.comfort._refresh_sweep()
+    assert app.state.error == "" and "no speed sweep" in app.comfort.sweep_text.object
+    assert app.comfort.sweep_sources["B"].data["aw"].size == 0

@@ -152,7 +152,10 @@ class ComfortView(TabView):
         if result is None:
             return
         if not isinstance(result.road, DistanceRoad):
-            self.sweep_text.object = "Speed sweep: a time-history road is the same at every speed, so it has no speed sweep."
+            with pn.io.hold():
+                for src in self.sweep_sources.values():
+                    src.data = dict(x=np.zeros(0), aw=np.zeros(0), dlc=np.zeros(0))  # no stale sweep beside the text
+                self.sweep_text.object = "Speed sweep: a time-history road is the same at every speed, so it has no speed sweep."
             return
         try:
             sweep = self.state.sweep()

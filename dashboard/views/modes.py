@@ -31,7 +31,6 @@ def mode_rows(result) -> tuple[pd.DataFrame, list]:
 class ModesView(TabView):
     """Mode table; clicking an oscillatory mode animates it in the schematic."""
 
-
     def __init__(self, **params):
         super().__init__(**params)
         self.mode_index: list = []

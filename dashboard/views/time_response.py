@@ -31,7 +31,6 @@ def y_label(output: str, prefix: str) -> str:
 class TimeResponseView(TabView):
     """Linked time plots of both variants; data sources are created once and updated."""
 
-
     def __init__(self, **params):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)

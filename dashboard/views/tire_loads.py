@@ -12,7 +12,6 @@ from .style import DASH, WIDTH, color_of, decimate_minmax, empty_trace, make_fig
 class TireLoadsView(TabView):
     """F_t1..F_t3 (N, + = more compression), A solid vs B dashed, and a summary table."""
 
-
     def __init__(self, **params):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)
