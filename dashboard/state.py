@@ -9,6 +9,7 @@ the last valid :attr:`SessionState.result` on screen.
 
 from __future__ import annotations
 
+import functools
 import json
 import time
 from dataclasses import dataclass, field
@@ -21,6 +22,7 @@ from model import (
     PRESETS,
     VARIANT_NAMES,
     Bump,
+    DistanceRoad,
     RandomRoad,
     TruckParameters,
     axle_positions,
@@ -47,6 +49,18 @@ SWEEP_SPEEDS = np.linspace(1.0, 30.0, 50)
 #: Length of the session's random road (m): covers the longest run (40 m/s for 120 s),
 #: so one seed is one road at every speed and duration.
 RANDOM_ROAD_LENGTH = 5000.0
+
+
+@functools.lru_cache(maxsize=16)
+def random_road(road_class: str, seed: int) -> RandomRoad:
+    """The session random road of a class and seed, its 100,000-point profile generated once.
+
+    A RandomRoad is immutable, so every slider move and every session with the
+    same class and seed shares one (generating the profile costs ~5 ms).
+    """
+    road = RandomRoad(road_class, seed, RANDOM_ROAD_LENGTH)
+    road.profile  # noqa: B018  (generate it now, under the cache)
+    return road
 
 
 @dataclass
@@ -202,10 +216,10 @@ class SessionState(param.Parameterized):
             bump = Bump(self.bump_height, self.ramp_length, self.plateau_length, start=self.speed * self.start_time)
             return bump, f"bump {self.bump_height:g} m, ramps {self.ramp_length:g} m, plateau {self.plateau_length:g} m"
         if self.road == "ISO 8608 random":
-            return RandomRoad(self.road_class, self.road_seed, RANDOM_ROAD_LENGTH), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
+            return random_road(self.road_class, self.road_seed), f"ISO 8608 class {self.road_class}, seed {self.road_seed}"
         if self.road_csv is None:
             raise ValueError("no road CSV uploaded yet: upload one under Export / files, or choose the bump")
-        kind = "distance" if hasattr(self.road_csv, "height_at") else "time"
+        kind = "distance" if isinstance(self.road_csv, DistanceRoad) else "time"
         return self.road_csv, f"uploaded {kind} CSV"
 
     @param.depends("values", "variant_a", "variant_b", "road", "bump_height", "ramp_length", "plateau_length",

@@ -37,6 +37,7 @@ __all__ = [
     "ProfileRoad",
     "TimeRoad",
     "axle_positions",
+    "heights_behind",
     "load_road_csv",
     "time_grid",
 ]
@@ -88,11 +89,21 @@ def _positions(positions) -> np.ndarray:
     return _checks.array(positions, "positions", "m", shape=(3,), low=0.0)
 
 
-def _distance_inputs(road, t, speed, positions) -> np.ndarray:
-    """Heights under the axles of a distance road: axle i at x = v·t − s_i."""
+def heights_behind(road: "DistanceRoad", t, speed: float, s) -> np.ndarray:
+    """Heights (N, len(s)) of a distance road at the points s behind axle 1, at the times t.
+
+    The one placement rule of every road in distance: axle 1 is at x = v·t, so
+    the point s metres behind it (s_i for axle i, or any point of a drawing)
+    is at x = v·t − s.
+    """
     v = _checks.speed(speed)
     x1 = v * np.asarray(t, dtype=float)
-    return np.column_stack([road.height_at(x1 - s) for s in _positions(positions)])
+    return np.asarray(road.height_at(x1[:, None] - np.asarray(s, dtype=float)[None, :]), dtype=float)
+
+
+def _distance_inputs(road, t, speed, positions) -> np.ndarray:
+    """Heights under the axles of a distance road: axle i at x = v·t − s_i."""
+    return heights_behind(road, t, speed, _positions(positions))
 
 
 @dataclass(frozen=True)

@@ -30,14 +30,17 @@ from typing import Sequence
 import numpy as np
 
 from .frequency import delayed_sum, transfer
-from .road import axle_positions
-from .roughness import road_psd
+from . import _checks
+from .road import RandomRoad, axle_positions
+from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, road_psd
+from .roughness import road_class as canonical_class
 from .weighting import weighting_gain
 
 __all__ = [
     "CORE_OUTPUTS",
     "DERIVED_CHANNELS",
     "RoadSpectra",
+    "random_road_band",
     "random_road_spectra",
     "integration_grid",
     "trapezoid_weights",
@@ -267,6 +270,21 @@ class RoadSpectra:
     def rms(self, name: str) -> np.ndarray:
         """r.m.s. of one channel at every speed, (n_s,)."""
         return self.sigma[:, self.channels.index(name)]
+
+
+def random_road_band(road, n_min: float | None = None, n_max: float | None = None) -> tuple[str, float, float]:
+    """(class letter, n_min, n_max) of a random road given as a class letter or a RandomRoad.
+
+    A class letter takes the band given (default ISO 8608's 0.011..2.83
+    cycles/m); a :class:`~model.road.RandomRoad` carries its own band, so
+    giving ``n_min``/``n_max`` with it is an error.
+    """
+    if isinstance(road, RandomRoad):
+        if n_min is not None or n_max is not None:
+            raise ValueError("n_min and n_max must not be given with a RandomRoad: it carries its own band")
+        return road.road_class, road.n_min, road.n_max
+    lo, hi = _checks.band(ISO8608_N_MIN if n_min is None else n_min, ISO8608_N_MAX if n_max is None else n_max)
+    return canonical_class(road), lo, hi
 
 
 def random_road_spectra(

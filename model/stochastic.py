@@ -21,8 +21,7 @@ from . import _checks
 from .comfort import comfort_class
 from .loads import StaticLoads, static_axle_loads
 from .road import RandomRoad, axle_positions
-from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, road_class as canonical_class
-from .spectral import CORE_OUTPUTS, combined_response, random_road_spectra, response_channels, temporal_psd
+from .spectral import CORE_OUTPUTS, combined_response, random_road_band, random_road_spectra, response_channels, temporal_psd
 
 __all__ = [
     "DEFAULT_OUTPUTS",
@@ -143,8 +142,8 @@ def random_road_response(
     outputs: Sequence[str] | None = None,
     f_hz=None,
     *,
-    n_min: float = ISO8608_N_MIN,
-    n_max: float = ISO8608_N_MAX,
+    n_min: float | None = None,
+    n_max: float | None = None,
     n_points: int = 2000,
 ) -> StochasticResponse:
     """r.m.s. response to a random ISO 8608 road, from the frequency response.
@@ -184,8 +183,9 @@ def random_road_response(
         Frequencies (Hz, > 0) at which to return the PSDs for plotting.
         Default: the integration grid.  The r.m.s. values always come from
         the integration grid.
-    n_min, n_max : float
-        Spatial band, cycles/m (n_max may be ``math.inf``).
+    n_min, n_max : float, optional
+        Class letter: spatial band, cycles/m (default ISO 8608's 0.011..2.83;
+        n_max may be ``math.inf``).  A RandomRoad carries its own band.
     n_points : int
         Log-grid points over the band, in [200, 200000].
 
@@ -193,14 +193,9 @@ def random_road_response(
     -------
     StochasticResponse
     """
-    if isinstance(road_class, RandomRoad):
-        if (n_min, n_max) != (ISO8608_N_MIN, ISO8608_N_MAX):
-            raise ValueError("n_min and n_max come from the RandomRoad: give them to the road, not here")
-        road_class, n_min, n_max = road_class.road_class, road_class.n_min, road_class.n_max
+    cls, lo, hi = random_road_band(road_class, n_min, n_max)
     v = _checks.speed(speed)
-    lo, hi = _checks.band(n_min, n_max)
     n_points = _checks.integer(n_points, "n_points", *N_POINTS_RANGE)
-    cls = canonical_class(road_class)
     names = tuple(DEFAULT_OUTPUTS if outputs is None else outputs)
     if not names:
         raise ValueError("outputs must name at least one output (see model.outputs.names)")

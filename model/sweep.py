@@ -34,8 +34,7 @@ from .comfort import COMFORT_BANDS, comfort_class
 from .frequency import delayed_sum, transfer
 from .loads import StaticLoads, static_axle_loads
 from .road import DistanceRoad, RandomRoad, TimeRoad, axle_positions
-from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, road_class as canonical_class
-from .spectral import CORE_OUTPUTS, random_road_spectra
+from .spectral import CORE_OUTPUTS, random_road_band, random_road_spectra
 from .stochastic import N_POINTS_RANGE, stationary_msdv, stationary_vdv
 from .weighting import weighting_gain, weighting_response
 
@@ -451,13 +450,8 @@ def speed_sweep(
     models = {name: build_model(parameters, name) for name in variants}
 
     if isinstance(road, (str, RandomRoad)):
-        if isinstance(road, RandomRoad):
-            if n_min is not None or n_max is not None:
-                raise ValueError("n_min and n_max must not be given with a RandomRoad: it carries its own band")
-            cls, lo, hi = road.road_class, road.n_min, road.n_max
-        else:
-            road = cls = canonical_class(road)
-            lo, hi = _checks.band(ISO8608_N_MIN if n_min is None else n_min, ISO8608_N_MAX if n_max is None else n_max)
+        cls, lo, hi = random_road_band(road, n_min, n_max)
+        road = road if isinstance(road, RandomRoad) else cls
         n_points = _checks.integer(n_points, "n_points", *N_POINTS_RANGE)
         route = _checks.positive(route_length, "route_length", "m", 1e7)
         kind = "random road"

@@ -28,7 +28,6 @@ from .frames import (
     mode_frames,
     mode_index,
     result_drawing,
-    road_rows,
     schematic_frames,
     time_frames,
 )
@@ -43,7 +42,6 @@ __all__ = [
     "Frames",
     "drawing",
     "result_drawing",
-    "road_rows",
     "schematic_frames",
     "frame_times",
     "time_frames",

@@ -6,9 +6,10 @@ frames are one cycle of a mode shape on a flat road.
 
 The road under the truck.  When the result was driven on a road defined in
 distance (:class:`model.road.DistanceRoad`), the road samples of a frame at
-time t are ``road.height_at(v·t − s)`` for the drawing's sample positions s:
-model.road's one rule (axle 1 at x = v·t), so the drawn road is the road the
-model was driven with.  Any other road (a time history) is drawn as straight
+time t are ``model.road.heights_behind(road, t, v, s)`` for the drawing's
+sample positions s: model.road's one rule (axle 1 at x = v·t), the same
+function that gives the axle inputs, so the drawn road is the road the model
+was driven with.  Any other road (a time history) is drawn as straight
 segments through u1..u3.
 
 Pure numerics like :mod:`.geometry`: no panel or bokeh object is made here.
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from model.road import DistanceRoad
+from model.road import DistanceRoad, heights_behind
 
 from ..palette import PART_COLORS
 from .geometry import GROUPS, Drawing, drawing
@@ -29,7 +30,6 @@ from .geometry import GROUPS, Drawing, drawing
 __all__ = [
     "Frames",
     "frame_times",
-    "road_rows",
     "result_drawing",
     "time_frames",
     "mode_frames",
@@ -109,27 +109,6 @@ def _distance_road(result) -> DistanceRoad | None:
     return road if isinstance(road, DistanceRoad) else None
 
 
-def road_rows(road: DistanceRoad, speed: float, times: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Road heights (n_times, n_s) at positions s behind axle 1, at each time.
-
-    model.road measures x so that axle 1 is at x = v·t; the point s behind it
-    is at v·t − s.
-
-    Parameters
-    ----------
-    road : model.road.DistanceRoad
-        The road the result was driven on.
-    speed : float
-        Vehicle speed, m/s.
-    times : array_like (n_times,)
-        Frame times, s.
-    s : array_like (n_s,)
-        Positions behind the front axle, m (a drawing's ``road_s``).
-    """
-    x1 = float(speed) * np.asarray(times, dtype=float)
-    return np.asarray(road.height_at(x1[:, None] - np.asarray(s, dtype=float)[None, :]), dtype=float)
-
-
 def result_drawing(result, variant: str, road: bool = True) -> Drawing:
     """The drawing of ``variant`` for a result: with road samples when its road is a profile in distance.
 
@@ -180,7 +159,7 @@ def time_frames(result, variant: str, draw: Drawing | None = None, fps: float = 
         road = _distance_road(result)
         if road is None:
             raise ValueError(f"the drawing has road samples but the road {result.road!r} has no profile in distance")
-        values[:, draw.n_dof + 3 :] = road_rows(road, result.speed, times, draw.road_s)
+        values[:, draw.n_dof + 3 :] = heights_behind(road, times, result.speed, draw.road_s)
     dt = float(times[1] - times[0]) if times.size > 1 else 1.0 / fps
     title = f"{variant}: {result.road_label}, {result.speed:g} m/s"
     return Frames(_clean(values), times, float(times[0]) if times.size else 0.0, dt, False, title)
