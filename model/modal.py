@@ -16,7 +16,6 @@ import numpy as np
 import scipy.linalg
 
 from ._blas import single_blas_thread
-from .system import eigen_decomposition
 
 __all__ = ["ModalAnalysis", "modes", "DOF_LABELS", "dominant_dof"]
 
@@ -142,9 +141,7 @@ def modes(model) -> ModalAnalysis:
     w2 = np.where(rigid, 0.0, w2)
     undamped_labels = tuple(_rigid_label(phi[:, i], dofs, model.values["s_ch"]) if rigid[i] else _label(phi[:, i], M, dofs) for i in range(n))
 
-    # the model's one cached decomposition of A (read-only: indexed, never sorted in place);
-    # anything else with M, K, A and dofs (e.g. a hand-assembled quarter car) is decomposed here
-    eig = model.eigen if hasattr(model, "eigen") else eigen_decomposition(model.A)
+    eig = model.eigen  # the model's one cached decomposition of A (read-only: indexed, never sorted in place)
     # the 2·n_rigid eigenvalues closest to 0 belong to the rigid modes (a Jordan pair each)
     n_rigid = int(rigid.sum())
     order = np.argsort(np.abs(eig.values))

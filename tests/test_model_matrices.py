@@ -17,6 +17,7 @@ import scipy.linalg
 from model import TruckParameters, build_model
 from model.assembly import assemble
 from model.elements import Dof, Ground, Mass, SpringDamper, Tire
+from model.system import eigen_decomposition
 from model.modal import modes as modal_modes
 
 VARIANTS = ("8dof", "9dof-paper", "9dof", "10dof")
@@ -401,7 +402,8 @@ def test_quarter_car_natural_frequencies_closed_form():
     # run the project's modal analysis on the assembled quarter car (it only needs M, K, A, dofs)
     Mi = np.linalg.inv(mats.M)
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Mi @ mats.K, -Mi @ mats.C]])
-    qc = SimpleNamespace(M=mats.M, K=mats.K, C=mats.C, A=A, dofs=mats.dofs, n_dof=2, parameters=SimpleNamespace(s_ch=0.0))
+    qc = SimpleNamespace(M=mats.M, K=mats.K, C=mats.C, A=A, eigen=eigen_decomposition(A), dofs=mats.dofs, n_dof=2,
+                         parameters=SimpleNamespace(s_ch=0.0))
     md = modal_modes(qc)
     np.testing.assert_allclose(md.undamped_frequency_hz, f_closed, rtol=1e-12)
 
