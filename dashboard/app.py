@@ -83,6 +83,12 @@ class App:
         self.error.object = f"**Input rejected** (the plots keep the last valid result): {event.new}" if event.new else ""
         self.error.visible = bool(event.new)
 
+    def panel(self) -> pn.viewable.Viewable:
+        """The whole dashboard as one layout (sidebar beside the main column), e.g. inline in Jupyter."""
+        sidebar = pn.Column(pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.controls, width=360)
+        return pn.Row(sidebar, pn.Column(self.error, self.schematic, self.tabs, sizing_mode="stretch_width"),
+                      sizing_mode="stretch_width")
+
     def template(self) -> pn.template.FastListTemplate:
         return pn.template.FastListTemplate(
             title=TITLE,

@@ -22,8 +22,8 @@ import pytest
 from dashboard.state import DEFAULT_VALUES, create_state
 from dashboard.views.schematic import (
     ANIMATE_JS, FLAG_COLUMNS, FPS, GROUPS, MAX_FRAMES, MODE_AMPLITUDE, MODE_PHASES, N_ROAD_SAMPLES,
-    PLAYER_INTERVAL_MS, STATE_COLORS, SchematicView, drawing, frame_times, glyph_data, mode_frames, result_drawing,
-    schematic_frames, time_frames
+    PLAYER_INTERVAL_MS, STATE_COLORS, SchematicView, drawing, frame_times, glyph_capacity, glyph_data, mode_frames, result_drawing,
+    pad_glyph_data, schematic_frames, time_frames
 )
 from model import (
     Bump, DistanceRoad, ProfileRoad, RandomRoad, TimeRoad, TruckParameters, axle_positions, build_model, simulate,
@@ -389,7 +389,7 @@ def test_view_pushes_frames_and_player(state):
     assert v.payload_bytes < 300_000
     # the pushed glyph heights are those of the current frame
     k = v.player.value
-    ref = glyph_data(v.drawing, v.frames.values[k].astype(float), state.magnification)
+    ref = pad_glyph_data(glyph_data(v.drawing, v.frames.values[k].astype(float), state.magnification), glyph_capacity())
     for group, kind, _ in GROUPS:
         key = "y" if kind == "circle" else "ys"
         got, want = v.sources[group].data[key], ref[group][key]
@@ -413,11 +413,13 @@ def test_view_rebuilds_on_parameter_change():
 def test_view_variant_toggle():
     s = create_state()
     v = SchematicView(state=s)
-    assert v.drawing.has("beam") and len(v.sources["beam"].data["xs"]) == 1
+    drawn = lambda group: [n for n in v.sources[group].data["name"] if n]  # noqa: E731  (padding has no name)
+    assert v.drawing.has("beam") and len(drawn("beam")) == 1
     assert set(v.toggle.options) == {"A: 8dof", "B: 9dof"}
     v.toggle.value = "A"
     assert s.schematic_variant == "A" and v.drawing.variant == "8dof"
-    assert not v.drawing.has("beam") and len(v.sources["beam"].data["xs"]) == 0
+    assert not v.drawing.has("beam") and len(drawn("beam")) == 0
+    assert len(v.sources["beam"].data["xs"]) == 1  # the source keeps its length: BokehJS crashes on a shrinking one
     s.schematic_variant = "B"
     assert v.toggle.value == "B" and v.drawing.has("beam")
 
@@ -453,7 +455,7 @@ def test_empty_when_no_result():
     assert s.result is None
     v = SchematicView(state=s)
     assert v.drawing is None and v.frames is None
-    assert all(len(src.data.get("xs", src.data.get("x"))) == 0 for src in v.sources.values())
+    assert all(not any(src.data["name"]) for src in v.sources.values())  # only invisible padding
     assert v.player.end >= 1
     pn.panel(v).get_root()
 
@@ -506,7 +508,7 @@ def test_browser_callback_matches_python(state):
     k, mag = 52, 7.5
     got, label = run_js(v, k, mag)
     assert label == f"t = {k / FPS:.2f} s"
-    ref = glyph_data(v.drawing, v.frames.values[k].astype(float), mag)
+    ref = pad_glyph_data(glyph_data(v.drawing, v.frames.values[k].astype(float), mag), glyph_capacity())
     for group, kind, _ in GROUPS:
         key = "y" if kind == "circle" else "ys"
         assert len(got[group][key]) == len(ref[group][key])
@@ -580,7 +582,7 @@ def test_browser_callback_shows_flight_and_stops():
               "rebound": int(np.flatnonzero(g[:, 6:].min(1) < 0)[0])}
     for what, k in frames.items():
         got, _ = run_js(v, k, 3.0)
-        ref = glyph_data(v.drawing, v.frames.values[k].astype(float), 3.0, g[k])
+        ref = pad_glyph_data(glyph_data(v.drawing, v.frames.values[k].astype(float), 3.0, g[k]), glyph_capacity())
         for group in ("wheels", "tires", "dampers", "stops"):
             col = "line" if group == "wheels" else "color"
             assert got[group][col] == ref[group][col] and np.allclose(got[group]["alpha"], ref[group]["alpha"]), (what, group)
@@ -596,3 +598,28 @@ def test_browser_callback_shows_flight_and_stops():
     got, _ = run_js(v, k, 3.0)
     assert got["wheels"]["line"][got["wheels"]["name"].index("wheel 1")] == STATE_COLORS["pull"]
     assert got["tires"]["alpha"][got["tires"]["name"].index("tire 1: k_t1")] == 1.0
+
+
+def test_glyph_sources_keep_their_length_across_variants():
+    """Padded glyph data has the same length per group for every variant (BokehJS crashes when a source shrinks),
+    and the padding is invisible and inert: no vertices, alpha 0, role 0 (no flag restyles it)."""
+    from model import PARAMETER_SPECS, VARIANT_NAMES
+
+    capacity = glyph_capacity()
+    values = {spec.name: spec.default for spec in PARAMETER_SPECS}
+    lengths = set()
+    for variant in VARIANT_NAMES:
+        raw = glyph_data(drawing(values, variant))
+        padded = pad_glyph_data(raw, capacity)
+        lengths.add(tuple((group, len(d["vi"])) for group, d in padded.items()))
+        for group, d in padded.items():
+            n = len(raw[group]["vi"])
+            assert all(len(column) == capacity[group] for column in d.values()), (variant, group)
+            assert list(d["name"][:n]) == list(raw[group]["name"])  # the real parts first, unchanged
+            assert np.all(np.asarray(d["alpha"][n:]) == 0) and np.all(np.asarray(d["ro"][n:]) == 0)
+            if "xs" in d:
+                assert all(len(xs) == 0 for xs in d["xs"][n:])
+            else:
+                assert np.all(np.isnan(d["x"][n:]))
+    assert len(lengths) == 1, lengths
+    assert capacity["beam"] >= 1 and len(glyph_data(drawing(values, "8dof"))["beam"]["vi"]) == 0  # 8dof: no beam, padded

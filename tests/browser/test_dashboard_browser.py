@@ -341,6 +341,48 @@ def test_play_animates_schematic(shared, server):
     assert_clean_log(server)
 
 
+#: The side view's figure (named in SchematicView): its title, axis labels, and the title strip's drawn pixels.
+SIDE_VIEW_JS = """() => {
+  const d = Bokeh.documents[0], fig = d.get_model_by_name('side view');
+  const view = fig && Bokeh.index.find_one(fig);
+  if (!view) return null;
+  const canvas = view.canvas_view.primary.canvas, ctx = canvas.getContext('2d');
+  const r = canvas.width / canvas.getBoundingClientRect().width;  // device pixels per CSS pixel
+  const strip = ctx.getImageData(0, 0, canvas.width, Math.round(28 * r)).data;  // the title line
+  let dark = 0;
+  for (let i = 0; i < strip.length; i += 4) { if (strip[i + 3] > 0 && strip[i] < 120) dark++; }
+  const axes = fig.below.concat(fig.left).map(a => [a.axis_label, a.visible]);
+  return {title: fig.title.text, dark: dark, axes: axes};
+}"""
+
+
+def test_side_view_survives_every_variant_pair(page: Page, server):
+    """The side view redraws (title, axes, no page error) after switching to every variant pair and to A and B."""
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    press_slider(page, "m_Ls", times=5)  # a pivot-body mass: 10dof becomes valid
+    wait_server_idle(page)
+    select = lambda slot: page.locator(".bk-panel-models-widgets-CustomSelect").filter(has_text=f"variant {slot}").locator("select")  # noqa: E731
+    variants = ("8dof", "9dof-paper", "9dof", "10dof")
+    for a in variants:
+        select("A").select_option(a)
+        for b in variants:
+            select("B").select_option(b)
+            wait_server_idle(page)
+            for slot, variant in (("A", a), ("B", b)):
+                page.get_by_role("button", name=f"{slot}: {variant}", exact=True).click()
+                page.wait_for_function("(v) => { const f = Bokeh.documents[0].get_model_by_name('side view');"
+                                       " return f.title.text.startsWith(v + ':'); }", arg=variant, timeout=TIMEOUT_MS)
+                page.wait_for_timeout(50)  # one repaint
+                side = page.evaluate(SIDE_VIEW_JS)
+                assert side["dark"] > 50, f"side view title not drawn after {slot}: {variant} (A {a}, B {b}): {side}"
+                assert all(label and visible for label, visible in side["axes"]), side
+                assert not watch.page_errors, f"page error after {slot}: {variant} (A {a}, B {b}): {watch.page_errors}"
+    watch.check()
+    assert_clean_log(server)
+
+
 def test_tabs_switch(shared, server):
     page, watch = shared
     tab = lambda name: page.locator(".bk-tab", has_text=name)  # noqa: E731

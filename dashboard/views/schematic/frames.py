@@ -29,12 +29,16 @@ Pure numerics like :mod:`.geometry`: no panel or bokeh object is made here.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from model.loads import static_axle_loads
+from model.parameters import PARAMETER_SPECS
+from model.variants import VARIANTS
 from model.nonlinear import NonlinearResult
 from model.road import DistanceRoad, heights_behind
 
@@ -346,6 +350,56 @@ def _empty(kind: str) -> dict:
         return {"x": np.zeros(0, np.float32), "y": np.zeros(0, np.float32), "r": np.zeros(0, np.float32),
                 "alpha": np.zeros(0, np.float32), "vi": np.zeros(0, np.int32), "name": [], "line": [], **styled}
     return {"xs": [], "ys": [], "vi": [], "name": [], "color": [], "alpha": np.zeros(0, np.float32), **styled}
+
+
+def _pad_entry(kind: str) -> dict:
+    """One invisible, inert glyph: no vertices (circles: radius 0 at NaN), role 0 so no flag restyles it."""
+    if kind == "circle":
+        return {"x": np.nan, "y": np.nan, "r": 0.0, "alpha": 0.0, "vi": 0, "name": "", "line": PART_COLORS["body"],
+                "base": PART_COLORS["body"], "ro": 0, "ax": 0}
+    empty = np.zeros(0, np.float32)
+    return {"xs": empty, "ys": empty, "vi": np.zeros(0, np.int32), "name": "", "color": PART_COLORS["body"],
+            "alpha": 0.0, "base": PART_COLORS["body"], "ro": 0, "ax": 0}
+
+
+def pad_glyph_data(data: dict[str, dict], capacity: Mapping[str, int]) -> dict[str, dict]:
+    """Glyph data with every group padded to ``capacity[group]`` glyphs by invisible ones.
+
+    A glyph source whose length changes between pushes can crash BokehJS
+    (``Out of bounds: 0 <= 0 < 0``: a repaint during the asynchronous data
+    update indexes the new, shorter coordinate arrays with the old indices).
+    Padded to a fixed length, switching to a variant with fewer parts (8dof:
+    no beam) never shortens a source.
+    """
+    kinds = {group: kind for group, kind, _ in GROUPS}
+    out = {}
+    for group, d in data.items():
+        n = len(d["vi"])
+        missing = max(0, int(capacity.get(group, 0)) - n)
+        if not missing:
+            out[group] = d
+            continue
+        pad = _pad_entry(kinds[group])
+        padded = {}
+        for key, column in d.items():
+            if isinstance(column, np.ndarray):
+                padded[key] = np.concatenate([column, np.full(missing, pad[key], dtype=column.dtype)])
+            else:
+                padded[key] = list(column) + [pad[key]] * missing
+        out[group] = padded
+    return out
+
+
+@functools.cache
+def glyph_capacity() -> dict[str, int]:
+    """Glyphs per group of the largest drawing of any variant (the default parameters, every part drawn)."""
+    values = {spec.name: spec.default for spec in PARAMETER_SPECS}
+    counts: dict[str, int] = {group: 0 for group, _, _ in GROUPS}
+    for name in VARIANTS:
+        draw = drawing(values, name)
+        for group in counts:
+            counts[group] = max(counts[group], sum(p.group == group for p in draw.parts))
+    return counts
 
 
 def restyle(data: dict[str, dict], flags) -> None:

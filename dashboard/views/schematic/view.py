@@ -22,7 +22,8 @@ from model.variants import VARIANTS
 
 from ...state import SessionState
 from ..style import set_changed
-from .frames import FLAG_COLUMNS, FPS, Frames, frame_label, glyph_data, label_of, mode_index, schematic_frames
+from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
+                     schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
 
 __all__ = ["SchematicView", "ANIMATE_JS", "PLAYER_INTERVAL_MS"]
@@ -57,8 +58,9 @@ class SchematicView(pn.viewable.Viewer):
         self.drawing: Drawing | None = None
         self.frames: Frames | None = None
         self.variant: str | None = None
+        self._capacity = dict(glyph_capacity())
 
-        self.sources = {group: ColumnDataSource(data) for group, data in glyph_data(None).items()}
+        self.sources = {group: ColumnDataSource(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
         self.frames_source = ColumnDataSource({"f": np.zeros(0, np.float32)})
         self.flags_source = ColumnDataSource({"g": np.zeros(0, np.float32)})  # its own source: another length
         self.geometry_source = ColumnDataSource({"y0": np.zeros(0, np.float32)})
@@ -103,7 +105,7 @@ class SchematicView(pn.viewable.Viewer):
     # -- figure --------------------------------------------------------------
     def _make_figure(self):
         x_range, y_range = DataRange1d(range_padding=0.02), DataRange1d(range_padding=0.02)
-        fig = figure(height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
+        fig = figure(name="side view", height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
                      x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
                      toolbar_location="right", title="", x_axis_label="−s: distance ahead of the front axle (m) → driving direction",
                      y_axis_label="height (m)")
@@ -173,6 +175,10 @@ class SchematicView(pn.viewable.Viewer):
         k = self.player.value if 0 <= self.player.value < n else 0
         frame = frames.values[k].astype(float) if n else None
         data = glyph_data(draw, frame, float(self.state.magnification), frames.flags[k] if n else None)
+        # fixed-length sources (never shorter than before): a shorter one can crash BokehJS's repaint
+        for group, d in data.items():
+            self._capacity[group] = max(self._capacity[group], len(d["vi"]))
+        data = pad_glyph_data(data, self._capacity)
         with pn.io.hold():
             if self.player.value != k:
                 self.player.value = k
