@@ -1,7 +1,9 @@
 """The served dashboard: ``panel serve dashboard/app.py``.
 
 Nothing is computed at import: every browser session calls :func:`create_app`,
-which builds its own state (from the factory) and its own views.
+which builds its own state (from the factory) and its own views.  A tab's view
+is built the first time it is shown, so a new session pays for the side view,
+the sidebar and the first tab only.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from dashboard.controls import Controls  # noqa: E402
+from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.state import SessionState, create_state  # noqa: E402
 from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
@@ -33,81 +36,142 @@ ABOUT = (
     "(leaf and pivot friction, bump stops, tire lift-off). Parameters are **estimates** "
     "(the source paper publishes none). z up, pitch nose-up, s rearward from the front axle."
 )
+#: The tabs: (link key, view attribute, view class), in order (titles in dashboard.link.TAB_KEYS).
+TABS = (
+    ("time", "time_response", TimeResponseView),
+    ("tires", "tire_loads", TireLoadsView),
+    ("frequency", "frequency", FrequencyView),
+    ("comfort", "comfort", ComfortView),
+    ("modes", "modes", ModesView),
+    ("nonlinear", "hysteresis", HysteresisView),
+    ("equations", "equations", EquationsView),
+    ("files", "export", ExportView),
+)
+#: Copies the page URL (the configuration) to the clipboard; plain http on a classroom network has no
+#: clipboard API, so it falls back to a text area copy, and last to a prompt to copy by hand.
+COPY_LINK_JS = """
+const url = window.location.href;
+const done = () => { button.label = 'Link copied'; setTimeout(() => { button.label = label; }, 2000); };
+const fallback = () => {
+  const area = document.createElement('textarea');
+  area.value = url; document.body.appendChild(area); area.select();
+  let ok = false;
+  try { ok = document.execCommand('copy'); } catch (err) { ok = false; }
+  document.body.removeChild(area);
+  if (ok) { done(); } else { window.prompt('Copy this link:', url); }
+};
+if (navigator.clipboard && window.isSecureContext) { navigator.clipboard.writeText(url).then(done, fallback); } else { fallback(); }
+"""
+#: Keeps the side view on screen while the tabs scroll under it (a projector shows both at 1280x720).
+STICKY = {"position": "sticky", "top": "0", "z-index": "20", "background": "var(--background-color, white)"}
 
 
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
-    def __init__(self, state: SessionState | None = None):
+    def __init__(self, state: SessionState | None = None, location=None, query: dict | None = None):
         self.state = state if state is not None else create_state()
         s = self.state
         self.controls = Controls(state=s)
         self.schematic = SchematicView(state=s)
-        # only the first tab is on screen at start; the others draw when first shown
-        self.time_response = TimeResponseView(state=s, active=True)
-        self.tire_loads = TireLoadsView(state=s, active=False)
-        self.comfort = ComfortView(state=s, active=False)
-        self.frequency = FrequencyView(state=s, active=False)
-        self.modes = ModesView(state=s, active=False)
-        self.equations = EquationsView(state=s, active=False)
-        self.hysteresis = HysteresisView(state=s, active=False)
-        self.export = ExportView(state=s)
-        pages = (
-            ("Time response", self.time_response),
-            ("Tire loads", self.tire_loads),
-            ("Frequency response", self.frequency),
-            ("Ride comfort & loads", self.comfort),
-            ("Modes", self.modes),
-            ("Nonlinear", self.hysteresis),
-            ("Equations", self.equations),
-            ("Export / files", self.export),
-        )
-        self.tab_views = tuple(view if isinstance(view, TabView) else None for _, view in pages)
-        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width")
+        self._views: dict[str, object] = {}
+        self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
+        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width", margin=(0, 10))
         s.param.watch(self._show_error, "error")
-        self.tabs = pn.Tabs(
-            *pages,
-            dynamic=False,
-            sizing_mode="stretch_width",
-        )
-
+        self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
+                            dynamic=True, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
+        self.copy_link = pn.widgets.Button(label="Copy link to this configuration", button_type="primary",
+                                           button_style="outline", sizing_mode="stretch_width")
+        self.copy_link.js_on_click(args={"button": self.copy_link, "label": self.copy_link.label}, code=COPY_LINK_JS)
+        self.link = LinkSync(s, self.tabs, location, query or {})
+        self._tab_changed()
 
-    def _tab_changed(self, event):
-        # a tab's view redraws only while it is on screen
-        for index, view in enumerate(self.tab_views):
-            if view is not None:
-                view.active = index == event.new
+    # -- tabs, built when first shown ---------------------------------------
+    def view(self, name: str):
+        """The view of a tab by its attribute name (``"comfort"``), built on first use."""
+        if name not in self._views:
+            index = next(i for i, (_, attr, _) in enumerate(TABS) if attr == name)
+            cls = TABS[index][2]
+            view = cls(state=self.state, active=False) if issubclass(cls, TabView) else cls(state=self.state)
+            self._views[name] = view
+            self._slots[index][:] = [view]
+        return self._views[name]
 
-    def _show_error(self, event):
-        self.error.object = f"**Input rejected** (the plots keep the last valid result): {event.new}" if event.new else ""
-        self.error.visible = bool(event.new)
+    def __getattr__(self, name: str):
+        # app.comfort, app.modes ...: the tab views, built on first access
+        if name.startswith("_") or name not in {attr for _, attr, _ in TABS}:
+            raise AttributeError(name)
+        return self.view(name)
+
+    @property
+    def tab_views(self) -> tuple:
+        """The tab views in tab order (None where a tab is not built yet or is not a TabView)."""
+        return tuple(v if isinstance(v := self._views.get(attr), TabView) else None for _, attr, _ in TABS)
+
+    def show(self, name: str) -> None:
+        """Open the tab of a view (by attribute name), building it if needed."""
+        self.tabs.active = next(i for i, (_, attr, _) in enumerate(TABS) if attr == name)
+
+    def _tab_changed(self, *_) -> None:
+        # the shown tab's view is built now; a view redraws only while it is on screen
+        self.view(TABS[self.tabs.active][1])
+        for index, (_, attr, _) in enumerate(TABS):
+            view = self._views.get(attr)
+            if isinstance(view, TabView):
+                view.active = index == self.tabs.active
+
+    # -- messages -------------------------------------------------------------
+    def _show_error(self, event) -> None:
+        message = event.new
+        self.error.object = f"**Not applied** (every plot still shows the last valid result): {message}" if message else ""
+        self.error.visible = bool(message)
+        if message and pn.state.notifications is not None:  # where the user is looking, not at the top of a column
+            pn.state.notifications.error(message, duration=8000)
+
+    # -- layout -----------------------------------------------------------------
+    def main(self) -> pn.Column:
+        """The main column: the messages and the side view stay on top while the tabs scroll."""
+        top = pn.Column(self.error, self.schematic, sizing_mode="stretch_width", styles=STICKY, margin=0)
+        return pn.Column(top, self.tabs, sizing_mode="stretch_width")
+
+    def sidebar(self) -> list:
+        return [pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.copy_link, self.controls]
 
     def panel(self) -> pn.viewable.Viewable:
         """The whole dashboard as one layout (sidebar beside the main column), e.g. inline in Jupyter."""
-        sidebar = pn.Column(pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.controls, width=360)
-        return pn.Row(sidebar, pn.Column(self.error, self.schematic, self.tabs, sizing_mode="stretch_width"),
-                      sizing_mode="stretch_width")
+        return pn.Row(pn.Column(*self.sidebar(), width=360), self.main(), sizing_mode="stretch_width")
 
     def template(self) -> pn.template.FastListTemplate:
         return pn.template.FastListTemplate(
             title=TITLE,
-            sidebar=[pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.controls],
-            main=[pn.Column(self.error, self.schematic, self.tabs, sizing_mode="stretch_width")],
-            sidebar_width=360,
+            sidebar=self.sidebar(),
+            main=[self.main()],
+            sidebar_width=340,
             accent="#1f5fbf",
             theme_toggle=False,
+            main_layout=None,
             font="system-ui, -apple-system, Segoe UI, Roboto, sans-serif",
-            font_url="",  # no web font: the page must work offline
+            font_url="",
+            design=OfflineFast,
         )
 
 
+class OfflineFast(pn.theme.Fast):
+    """Panel's Fast design without its Google web font: a classroom network may have no internet."""
+
+    _resources = {key: value for key, value in pn.theme.Fast._resources.items() if key != "font"}
+
+
+OfflineFast.__name__ = "Fast"  # Panel finds the design's bundled files by the class name
+
+
 def create_app(state: SessionState | None = None) -> pn.template.FastListTemplate:
-    """The factory every browser session calls."""
-    return App(state).template()
+    """The factory every browser session calls: its own state, views and link to the page URL."""
+    location = pn.state.location if pn.state.curdoc is not None and pn.state.curdoc.session_context else None
+    return App(state, location=location, query=dict(pn.state.session_args) if location is not None else None).template()
 
-
-pn.extension("tabulator", notifications=False, sizing_mode="stretch_width")
 
 if __name__.startswith("bokeh"):  # served by `panel serve`
+    pn.extension("tabulator", notifications=True, sizing_mode="stretch_width")
     create_app().servable(title="Tandem ride")

@@ -46,6 +46,30 @@ def set_slider(widget: pn.widgets.FloatSlider, value: float) -> None:
         widget.param.update(start=min(widget.start, value), end=max(widget.end, value), value=value)
 
 
+def checked_input(state: SessionState, name: str, label: str, **kwargs) -> pn.widgets.Widget:
+    """A typed-in box for the setting ``name`` whose refusals are said, not swallowed.
+
+    The box has no bounds of its own (a bounded Bokeh input silently ignores a
+    value beyond them): the state checks every value, says in ``error`` what is
+    allowed when it refuses one, and the box returns to the value in use.
+    """
+    cls = pn.widgets.IntInput if isinstance(state.param[name], param.Integer) else pn.widgets.FloatInput
+    box = cls(name=label, value=getattr(state, name), description=state.param[name].doc, **kwargs)
+
+    def typed(event):
+        if event.new is None or not state.set_checked(name, event.new):
+            box.value = getattr(state, name)
+
+    box.param.watch(typed, "value")
+    state.param.watch(lambda e: setattr(box, "value", e.new), name)
+    return box
+
+
+def toggle_group(parameter, **kwargs) -> pn.widgets.RadioButtonGroup:
+    """A button group whose chosen button is filled and the others outlined (visible on a projector)."""
+    return pn.widgets.RadioButtonGroup.from_param(parameter, button_type="primary", button_style="outline", **kwargs)
+
+
 def tooltip(spec) -> str:
     return f"{spec.doc}. Paper symbol: {spec.symbol}. Allowed {spec.range_text()}."
 
@@ -109,8 +133,7 @@ class Controls(pn.viewable.Viewer):
         def side(slot: str, style: str):
             # each side is a variant and a model: the linear state space or it with friction, stops and lift-off
             variant = pn.widgets.Select.from_param(s.param[f"variant_{slot}"], label=f"variant {slot.upper()} ({style})", width=150)
-            model = pn.widgets.RadioButtonGroup.from_param(s.param[f"model_{slot}"], name=f"model {slot.upper()}",
-                                                           width=160, margin=(27, 5, 5, 5))
+            model = toggle_group(s.param[f"model_{slot}"], name=f"model {slot.upper()}", width=160, margin=(27, 5, 5, 5))
             return pn.Row(variant, with_tooltip(model, s.param[f"model_{slot}"].doc), sizing_mode="stretch_width")
 
         self.comparison_buttons = {name: pn.widgets.Button(label=name, color="light", sizing_mode="stretch_width",
@@ -134,20 +157,20 @@ class Controls(pn.viewable.Viewer):
             return with_tooltip(widget, s.param[name].doc)
 
         road = pn.Card(
-            pn.widgets.RadioButtonGroup.from_param(s.param.road, sizing_mode="stretch_width"),
+            toggle_group(s.param.road, sizing_mode="stretch_width"),
             slider("speed", "speed v [m/s]", 0.1),
             slider("bump_height", "bump height [m]", 0.005),
             slider("ramp_length", "ramp length [m]", 0.05),
             slider("plateau_length", "plateau length [m]", 0.05),
             slider("start_time", "axle 1 meets the bump at [s]", 0.1),
             pn.widgets.Select.from_param(s.param.road_class, label="ISO 8608 class"),
-            pn.widgets.IntInput.from_param(s.param.road_seed, label="random seed"),
+            checked_input(s, "road_seed", "random seed (0-10000)"),
             title="Road and bump", sizing_mode="stretch_width",
         )
         sim = pn.Card(
             slider("duration", "duration [s]", 0.5),
             pn.widgets.Select.from_param(s.param.dt, label="time step dt [s]"),
-            pn.widgets.RadioButtonGroup.from_param(s.param.quantity, sizing_mode="stretch_width"),
+            toggle_group(s.param.quantity, sizing_mode="stretch_width"),
             title="Simulation", sizing_mode="stretch_width",
         )
         return pn.Column(compare, road, sim, *[self._group(g) for g in GROUPS], sizing_mode="stretch_width")

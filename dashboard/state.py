@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -42,7 +43,7 @@ from model.loads import StaticLoads, static_axle_loads, tire_load_report
 
 __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES",
            "FREQUENCIES_HZ", "FREQUENCY_OUTPUTS", "SWEEP_SPEEDS", "RANDOM_ROAD_LENGTH", "MODEL_KINDS", "COMPARISONS",
-           "side_label", "TIME_SWEEP_SPEEDS", "TIME_SWEEP_DURATION", "RMS_OUTPUTS", "MARKER_OUTPUTS"]
+           "side_label", "SETTINGS", "configuration_from_json", "TIME_SWEEP_SPEEDS", "TIME_SWEEP_DURATION", "RMS_OUTPUTS", "MARKER_OUTPUTS"]
 
 DEFAULT_VALUES: dict[str, float] = {spec.name: spec.default for spec in PARAMETER_SPECS}
 QUANTITY_PREFIX = {"displacement": "", "velocity": "v_", "acceleration": "a_"}
@@ -69,6 +70,13 @@ TIME_SWEEP_DURATION = 30.0
 RMS_OUTPUTS = ("a_z_s", "F_t2", "F_t3", "z_w2")
 #: Nonlinear outputs the time view marks (tire contact, bump-stop force per axle).
 MARKER_OUTPUTS = tuple(f"contact{i}" for i in (1, 2, 3)) + tuple(f"F_bs{i}" for i in (1, 2, 3))
+#: The session settings a configuration (JSON file, shared link) restores, besides the truck parameters.
+SETTINGS = ("variant_a", "model_a", "variant_b", "model_b", "road", "bump_height", "ramp_length", "plateau_length", "speed",
+            "start_time", "road_class", "road_seed", "duration", "dt", "quantity", "magnification", "schematic_variant",
+            "comfort_threshold", "exposure_hours", "route_length_km", "linearization_method")
+#: What the messages call the typed-in settings.
+SETTING_LABELS = {"road_seed": "random seed", "exposure_hours": "daily exposure [h]",
+                  "route_length_km": "route length [km]", "duration": "duration [s]", "speed": "speed [m/s]"}
 
 
 def side_label(variant: str, model: str) -> str:
@@ -180,9 +188,89 @@ class SessionState(param.Parameterized):
 
     def __init__(self, **params):
         super().__init__(**params)
+        self._rejected: str | None = None  # the typed-in setting whose value was last refused
         self.recompute()
 
     # -- inputs ------------------------------------------------------------
+    def check_setting(self, name: str, value):
+        """``value`` as the setting ``name`` takes it, or ValueError naming the setting and what it allows."""
+        if name not in SETTINGS:
+            raise ValueError(f"unknown setting {name!r}; settings: {', '.join(SETTINGS)}")
+        p = self.param[name]
+        label = SETTING_LABELS.get(name, name)
+        if isinstance(p, param.Selector):
+            options = p.objects
+            match = next((o for o in options if o == value or str(o) == str(value)), None)
+            if match is None:
+                raise ValueError(f"{label} must be one of {', '.join(map(str, options))}; got {value!r}")
+            return match
+        if isinstance(p, param.Boolean):
+            return bool(value)
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            number = math.nan
+        lo, hi = p.bounds or (-math.inf, math.inf)
+        integer = isinstance(p, param.Integer)
+        kind = "an integer" if integer else "a number"
+        if not math.isfinite(number) or (integer and number != round(number)) or not lo <= number <= hi:
+            raise ValueError(f"{label} must be {kind} in [{lo:g}, {hi:g}]; got {value!r}")
+        return int(round(number)) if integer else number
+
+    def set_checked(self, name: str, value) -> bool:
+        """Set a typed-in setting if allowed; otherwise say what is allowed in ``error`` and keep the old value.
+
+        Returns whether the value was taken.
+        """
+        try:
+            checked = self.check_setting(name, value)
+        except ValueError as err:
+            self.error = f"{err} (kept {getattr(self, name)!r})"
+            self._rejected = name
+            return False
+        if self._rejected == name:  # the earlier complaint about this box is answered
+            self._rejected = None
+            self.error = ""
+        setattr(self, name, checked)
+        return True
+
+    def settings(self, changed_only: bool = False) -> dict:
+        """The whole configuration: the settings, the preset and the truck parameters.
+
+        ``changed_only``: only what differs from the defaults (the preset's values
+        for the parameters), as a shared link carries it.
+        """
+        out = {name: getattr(self, name) for name in SETTINGS}
+        if changed_only:
+            out = {name: value for name, value in out.items() if value != self.param[name].default}
+        base = PRESETS[self.preset]["values"] if changed_only else {}
+        parameters = {k: v for k, v in self.values.items() if base.get(k) != v}
+        if not changed_only or self.preset != self.param.preset.default:
+            out["preset"] = self.preset
+        return {**out, "parameters": parameters}
+
+    def apply_settings(self, settings: dict) -> None:
+        """Restore a configuration (:meth:`settings`); ValueError, with nothing changed, if any entry is not allowed."""
+        if not isinstance(settings, dict):
+            raise ValueError("a configuration must be an object of setting: value")
+        unknown = set(settings) - set(SETTINGS) - {"preset", "parameters"}
+        if unknown:
+            raise ValueError(f"unknown settings {', '.join(sorted(unknown))}; allowed: preset, parameters, {', '.join(SETTINGS)}")
+        checked = {name: self.check_setting(name, value) for name, value in settings.items() if name in SETTINGS}
+        preset = settings.get("preset", self.preset)
+        if preset not in PRESETS:
+            raise ValueError(f"preset must be one of {', '.join(PRESETS)}; got {preset!r}")
+        parameters = settings.get("parameters", {})
+        if not isinstance(parameters, dict):
+            raise ValueError("parameters must be an object of name: value")
+        values = {**PRESETS[preset]["values"], **{k: float(v) for k, v in parameters.items()}}
+        TruckParameters(**values)  # names and ranges
+        with param.parameterized.batch_call_watchers(self):
+            if preset != self.preset:
+                with param.parameterized.discard_events(self):  # the preset's own values are replaced below
+                    self.preset = preset
+            self.param.update(**checked, values=values)
+
     def set_value(self, name: str, value: float) -> None:
         """Change one truck parameter (no-op when unchanged)."""
         if self.values.get(name) != value:
@@ -212,16 +300,18 @@ class SessionState(param.Parameterized):
         self.param.update(variant_a=variant_a, model_a=model_a, variant_b=variant_b, model_b=model_b)
 
     def load_parameters_json(self, text: str | bytes) -> None:
-        """Load a parameter JSON ({"parameters": {...}} or a flat {name: value}); errors go to ``error``."""
+        """Load a configuration JSON as :meth:`parameters_json` writes it (the whole state), or a flat
+        {name: value} of truck parameters; errors go to ``error`` and nothing changes."""
         try:
             data = json.loads(text)
-            data = data.get("parameters", data) if isinstance(data, dict) else None
             if not isinstance(data, dict):
-                raise ValueError("the parameter JSON must be an object of name: value")
-            TruckParameters(**data)  # validates names and ranges
-            self.values = {**DEFAULT_VALUES, **{k: float(v) for k, v in data.items()}}
+                raise ValueError("the JSON must be an object")
+            if "parameters" in data:
+                self.apply_settings(configuration_from_json(data))
+            else:
+                self.apply_settings({"preset": self.param.preset.default, "parameters": data})
         except (ValueError, TypeError) as err:
-            self.error = f"Parameter file rejected: {err}"
+            self.error = f"Configuration file rejected: {err}"
 
     def load_road_csv(self, content: bytes) -> None:
         """Use an uploaded road CSV; errors go to ``error`` and the road is unchanged."""
@@ -235,14 +325,17 @@ class SessionState(param.Parameterized):
             self.road = "uploaded CSV"
 
     def parameters_json(self) -> str:
-        """The current parameter set (and run settings) as JSON text."""
+        """The whole configuration (parameters, variants, models, road, run and comfort settings) as JSON text."""
+        settings = self.settings()
         return json.dumps(
             {
-                "parameters": self.values,
+                "parameters": settings.pop("parameters"),
+                "preset": settings.pop("preset"),
                 "variants": [self.variant_a, self.variant_b],
                 "models": [self.model_a, self.model_b],
                 "road": self.road_settings(),
                 "simulation": {"duration_s": self.duration, "dt_s": self.dt},
+                "settings": settings,
             },
             indent=2,
         )
@@ -409,6 +502,36 @@ class SessionState(param.Parameterized):
                 rms = {name: (*values, spectral[name]) for name, values in rms.items()}
             result.extras[key] = (eq, rms)
         return result.extras[key]
+
+
+def configuration_from_json(data: dict) -> dict:
+    """The :meth:`SessionState.apply_settings` form of a configuration JSON (:meth:`SessionState.parameters_json`).
+
+    Files written before the whole state was saved have only parameters, variants,
+    models, road and simulation; what they lack keeps its default.
+    """
+    out = dict(data.get("settings", {}))
+    out["parameters"] = data["parameters"]
+    if "preset" in data:
+        out["preset"] = data["preset"]
+    for key, names in (("variants", ("variant_a", "variant_b")), ("models", ("model_a", "model_b"))):
+        if key in data:
+            if not isinstance(data[key], list) or len(data[key]) != 2:
+                raise ValueError(f"{key} must be a list of two (sides A and B); got {data[key]!r}")
+            out.update(zip(names, data[key]))
+    road = data.get("road", {})
+    for field_name, name in (("kind", "road"), ("bump_height_m", "bump_height"), ("ramp_length_m", "ramp_length"),
+                             ("plateau_length_m", "plateau_length"), ("speed_mps", "speed"), ("start_time_s", "start_time"),
+                             ("iso_class", "road_class"), ("seed", "road_seed")):
+        if field_name in road:
+            out[name] = road[field_name]
+    sim = data.get("simulation", {})
+    for field_name, name in (("duration_s", "duration"), ("dt_s", "dt")):
+        if field_name in sim:
+            out[name] = sim[field_name]
+    if out.get("road") == "uploaded CSV":  # the file itself is not in the JSON
+        out["road"] = "bump"
+    return out
 
 
 def create_state(**params) -> SessionState:

@@ -241,7 +241,7 @@ def test_comfort_view_matches_model(app):
     from model import apply_weighting, ride_comfort, speed_sweep, static_axle_loads
     from dashboard.state import SWEEP_SPEEDS
 
-    app.tabs.active = app.tab_views.index(app.comfort)
+    app.show("comfort")
     view = app.comfort
     t, r = direct("9dof")
     ride = ride_comfort(t, r["a_z_s"])
@@ -278,7 +278,7 @@ def test_comfort_view_is_lazy_and_follows_road_class(app):
     app.state.road = "ISO 8608 random"
     assert not any(k[0] == "sweep" for k in app.state.result.extras)
     app.state.road_class = "D"
-    app.tabs.active = app.tab_views.index(app.comfort)
+    app.show("comfort")
     sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road="D")
     np.testing.assert_allclose(app.comfort.sweep_sources["A"].data["aw"], sweep["8dof"].a_w, rtol=1e-9)
     assert "class D" in app.comfort.sweep_text.object

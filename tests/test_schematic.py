@@ -381,8 +381,12 @@ def test_mode_frames_one_cycle(state):
 def test_view_pushes_frames_and_player(state):
     v = SchematicView(state=state)
     assert v.drawing.variant == state.result.order[1]  # schematic_variant "B"
-    assert v.player.end == v.frames.n - 1 and v.player.interval <= PLAYER_INTERVAL_MS <= 33
-    assert v.player.loop_policy == "loop"
+    assert v.player.end == v.frames.n - 1 and PLAYER_INTERVAL_MS <= 33
+    # the play buttons run the frame slider in the browser: every one of them is bound to it
+    root = pn.panel(v).get_root()
+    clicks = [cb for m in root.references() for cb in m.js_event_callbacks.get("button_click", [])]
+    assert len(clicks) == 3  # back, play, on
+    assert all(cb.args["slider"] is v.player and "sync: false" in cb.code for cb in clicks)
     f = v.frames_source.data["f"]
     assert f.dtype == np.float32 and f.size == v.frames.n * v.drawing.n_cols
     assert v.meta_source.data["nframe"] == [v.frames.n] and v.meta_source.data["ncol"] == [v.drawing.n_cols]

@@ -1,7 +1,7 @@
 // Side-view animation: recompute every glyph's height for the player's frame.
 //
 // Bound (CustomJS args) by SchematicView:
-//   player  the Player widget model (value: frame index k)
+//   player  the frame slider model (value: frame index k), run in the browser by the play buttons
 //   slider  the magnification slider model (value)
 //   frames  {f: n_frames * n_cols frame vectors, row-major, float32}
 //   flags   {g: n_frames * nflag flags, row-major (frames.FLAG_COLUMNS: contact1..3, pull1..3, stop1..3)}
@@ -69,5 +69,7 @@ for (const src of flat) {
   src.change.emit();
 }
 
-label.text = m.mode[0] ? ("phase " + Math.round(360 * k / nf) + "\u00b0")
+const text = m.mode[0] ? ("phase " + Math.round(360 * k / nf) + "\u00b0")
                        : ("t = " + (m.t0[0] + k * m.dt[0]).toFixed(2) + " s");
+// a playing animation tells the server nothing (sync: false); plain objects in the node test have no setv
+if (label.setv) { label.setv({text: text}, {sync: false}); } else { label.text = text; }

@@ -1,8 +1,9 @@
 """The animated side view: the pure drawing and frames, pushed to Bokeh once per result.
 
 Animation runs in the browser: the frames (one frame vector per frame,
-float32) are pushed once per result change; a ``pn.widgets.Player`` and the
-magnification slider trigger one JS callback (``animate.js``) that recomputes
+float32) are pushed once per result change; a frame slider, run by play
+buttons in the browser (``PLAY_JS``: the server hears nothing while it plays),
+and the magnification slider trigger one JS callback (``animate.js``) that recomputes
 every glyph's height from them, and restyles the wheels, tires and bump
 stops from the frames' flags (tire contact, stop engaged).  Python only
 pushes again when the result, the variant or the selected mode changes.
@@ -15,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, DataRange1d, Label
+from bokeh.models import ColumnDataSource, CustomJS, DataRange1d, Label, Slider
 from bokeh.plotting import figure
 
 from model.variants import VARIANTS
@@ -31,7 +32,22 @@ __all__ = ["SchematicView", "ANIMATE_JS", "PLAYER_INTERVAL_MS"]
 PLAYER_INTERVAL_MS = 33  # ≥ 30 frames/s on screen
 #: The browser callback, read once (see the file for the arguments it is bound to).
 ANIMATE_JS = Path(__file__).with_name("animate.js").read_text(encoding="utf-8")
-_HEIGHT = 380
+_HEIGHT = 250  # with the controls ~340 px: the side view and a row of plots share a 1280x720 projector
+#: The in-browser player: step (±1) or start/stop a timer that advances the frame slider without
+#: telling the server (setv sync: false); the slider's own callback (animate.js) redraws each frame.
+PLAY_JS = """
+const key = '__side_view_timer_' + slider.id;
+const stop = () => { clearInterval(window[key]); window[key] = null; play.setv({label: '\u25b6 Play'}, {sync: false}); };
+const advance = (by) => {
+  const n = slider.end - slider.start + 1;
+  const k = slider.start + ((Math.round(slider.value) - slider.start + by) % n + n) % n;
+  slider.setv({value: k}, {sync: false});
+};
+if (step !== 0) { if (window[key]) { stop(); } advance(step); return; }
+if (window[key]) { stop(); return; }
+play.setv({label: '\u23f8 Pause'}, {sync: false});
+window[key] = setInterval(() => advance(1), interval);
+"""
 #: The state colours, as one-value columns of the meta source (animate.js: m.flight[0] ...).
 _LOOKS = {"flight": [STATE_COLORS["flight"]], "pull": [STATE_COLORS["pull"]],
           "comp": [STATE_COLORS["compression"]], "reb": [STATE_COLORS["rebound"]]}
@@ -72,14 +88,26 @@ class SchematicView(pn.viewable.Viewer):
                                 text_font_size="12pt", text_color="#333333")
         self.figure = self._make_figure()
 
-        self.player = pn.widgets.Player(label="time", start=0, end=1, value=0, interval=PLAYER_INTERVAL_MS,
-                                        loop_policy="loop", show_loop_controls=True, show_value=False,
-                                        sizing_mode="stretch_width", height=100)
-        self.magnification = pn.widgets.FloatSlider.from_param(
-            state.param.magnification, label="Magnification (×)", start=0.5, end=50.0, step=0.5, sizing_mode="stretch_width")
-        self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"},
-                                                  value=state.schematic_variant)
+        # the frame slider is the animation's clock; the buttons run it in the browser (PLAY_JS), no server round trips
+        # a Bokeh model, not a Panel widget: the JS callbacks (CustomJS args) refer to it directly
+        self.player = Slider(start=0, end=1, value=0, step=1, title="", show_value=False, sizing_mode="stretch_width",
+                             margin=(12, 10, 5, 10))
+        self.play = pn.widgets.Button(label="▶ Play", width=90, button_type="primary", margin=(5, 5))
+        self.step_back = pn.widgets.Button(label="◀", width=40, margin=(5, 2), description="one frame back")
+        self.step_on = pn.widgets.Button(label="▶|", width=40, margin=(5, 2), description="one frame on")
+        play_args = {"slider": self.player, "play": self.play, "interval": PLAYER_INTERVAL_MS}
+        self.play.js_on_click(args={**play_args, "step": 0}, code=PLAY_JS)
+        self.step_back.js_on_click(args={**play_args, "step": -1}, code=PLAY_JS)
+        self.step_on.js_on_click(args={**play_args, "step": 1}, code=PLAY_JS)
+        # Bokeh models too (the callbacks' args); the state follows the magnification both ways
+        self.magnification = Slider(start=0.5, end=50.0, step=0.5, value=state.magnification, title="magnification ×",
+                                    width=170, margin=(0, 10))
+        self.magnification.on_change("value", lambda _attr, _old, new: setattr(state, "magnification", float(new)))
+        state.param.watch(lambda e: setattr(self.magnification, "value", e.new), "magnification")
+        self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"}, value=state.schematic_variant,
+                                                  button_type="primary", button_style="outline", width=230, margin=(5, 5))
         self.caption = pn.pane.Markdown("", sizing_mode="stretch_width", styles={"font-size": "0.85em"}, margin=(0, 10))
+        self.about = pn.widgets.TooltipIcon(value="", margin=(12, 5))  # what the drawing shows, without taking a line
 
         # the sources go to the callback as two lists, looped over in animate.js
         self.callback_args = {
@@ -88,16 +116,17 @@ class SchematicView(pn.viewable.Viewer):
             "multi": [self.sources[g] for g, kind, _ in GROUPS if kind != "circle"],
             "flat": [self.sources[g] for g, kind, _ in GROUPS if kind == "circle"],
         }
-        self.player.jscallback(args=self.callback_args, value=ANIMATE_JS)
-        self.magnification.jscallback(args=self.callback_args, value=ANIMATE_JS)
+        self.player.js_on_change("value", CustomJS(args=self.callback_args, code=ANIMATE_JS))
+        self.magnification.js_on_change("value", CustomJS(args=self.callback_args, code=ANIMATE_JS))
+        # a new push redraws the frame the browser is on (the server does not follow a playing animation)
+        self.meta_source.js_on_change("data", CustomJS(args=self.callback_args, code=ANIMATE_JS))
 
         self.toggle.param.watch(self._on_toggle, "value")
         state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
         self._layout = pn.Column(
             pn.pane.Bokeh(self.figure, sizing_mode="stretch_width", height=_HEIGHT),
-            self.player,
-            pn.Row(self.magnification, self.toggle, sizing_mode="stretch_width"),
-            self.caption,
+            pn.Row(self.step_back, self.play, self.step_on, pn.pane.Bokeh(self.player, sizing_mode="stretch_width"),
+                   pn.pane.Bokeh(self.magnification, width=170), self.toggle, self.about, sizing_mode="stretch_width"),
             sizing_mode="stretch_width",
         )
         self.refresh()
@@ -180,9 +209,7 @@ class SchematicView(pn.viewable.Viewer):
             self._capacity[group] = max(self._capacity[group], len(d["vi"]))
         data = pad_glyph_data(data, self._capacity)
         with pn.io.hold():
-            if self.player.value != k:
-                self.player.value = k
-            self.player.end = max(n - 1, 1)
+            self.player.update(end=max(n - 1, 1), value=k)
             for group, _, _ in GROUPS:
                 # whole: animate.js rewrites these columns in place, so a partial update would mix states
                 self.sources[group].data = data[group]
@@ -208,6 +235,7 @@ class SchematicView(pn.viewable.Viewer):
             self.time_label.text = frame_label(frames, k)
             self.figure.title.text = frames.title if frames is not None else "Side view (no result yet)"
             self.caption.object = self._caption(draw, frames)
+            self.about.value = self.caption.object.replace("**", "")
 
     def _caption(self, draw: Drawing | None, frames: Frames | None) -> str:
         if draw is None:
