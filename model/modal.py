@@ -6,6 +6,14 @@ cached :attr:`~model.system.TruckModel.eigen`; frequency
 from the generalized eigenproblem K φ = ω² M φ.  Zero-frequency (rigid-body)
 modes, such as the free chassis pitch of ``9dof-paper``, are detected from
 the null space of K and reported as such.
+
+Light damping.  A mode with ζ < :data:`LIGHT_DAMPING` is *lightly damped*: its
+resonance peak, of half-width γ = ζ·f_n, holds a share of a broadband
+response's variance that scales like 1/ζ, so the r.m.s. hinges on a damping
+that is rarely known well.  A mode with ζ < :data:`UNDAMPED_ZETA` is
+*undamped*: on a random road whose band contains it the variance is infinite
+(|H|² ~ 1/(f − f_d)² is not integrable), and :func:`check_random_road_damping`
+says so, and which zero damping parameters would damp it.
 """
 
 from __future__ import annotations
@@ -16,8 +24,34 @@ import numpy as np
 import scipy.linalg
 
 from ._blas import single_blas_thread
+from .elements import SpringDamper, Tire
+from .parameters import SPECS_BY_NAME
+from .variants import VARIANTS
 
-__all__ = ["ModalAnalysis", "modes", "DOF_LABELS", "dominant_dof"]
+__all__ = [
+    "ModalAnalysis",
+    "modes",
+    "DOF_LABELS",
+    "dominant_dof",
+    "UNDAMPED_ZETA",
+    "LIGHT_DAMPING",
+    "LIGHT_SHARE",
+    "LIGHT_BAND_WIDTH",
+    "light_modes",
+    "light_band",
+    "damping_remedy",
+    "check_random_road_damping",
+]
+
+#: Below this damping ratio a mode counts as undamped: its random-road variance is infinite.
+UNDAMPED_ZETA = 1e-6
+#: Below this damping ratio an oscillatory mode counts as lightly damped.
+LIGHT_DAMPING = 0.02
+#: A lightly damped mode is reported when its band holds at least this share of a variance.
+LIGHT_SHARE = 0.10
+#: Half-width of a mode's band in units of ζ·f_d: f_d·(1 ± 3ζ) holds (2/π)·atan(3) ≈ 80 %
+#: of a single resonance peak's variance (|H|² ∝ 1/((f − f_d)² + γ²), γ ≈ ζ·f_d).
+LIGHT_BAND_WIDTH = 3.0
 
 #: How a mode dominated by one DOF is called.
 DOF_LABELS = {
@@ -103,18 +137,34 @@ class ModalAnalysis:
     def __len__(self) -> int:
         return self.frequency_hz.size
 
+    @property
+    def lightly_damped(self) -> np.ndarray:
+        """Boolean (n_modes,): oscillatory modes with ζ < :data:`LIGHT_DAMPING`."""
+        return self.damping_ratio < LIGHT_DAMPING
+
+    @property
+    def damped_frequency_hz(self) -> np.ndarray:
+        """Im λ/2π of each oscillatory mode, Hz (the resonance peak; ``frequency_hz`` is |λ|/2π)."""
+        return self.eigenvalues.imag / (2 * np.pi)
+
     def table(self) -> list[dict]:
-        """Rows for display: kind, label, frequency (Hz), damping ratio, undamped frequency."""
+        """Rows for display: kind, label, frequency (Hz), damping ratio, lightly_damped.
+
+        ``lightly_damped`` is True for oscillatory modes with ζ < :data:`LIGHT_DAMPING`
+        (False for rigid-body and overdamped ones).
+        """
         rows = [
-            {"kind": "rigid body", "label": lab, "frequency_hz": 0.0, "damping_ratio": 0.0}
+            {"kind": "rigid body", "label": lab, "frequency_hz": 0.0, "damping_ratio": 0.0, "lightly_damped": False}
             for lab in self.rigid_body_labels
         ]
         rows += [
-            {"kind": "oscillatory", "label": lab, "frequency_hz": float(f), "damping_ratio": float(z)}
-            for lab, f, z in zip(self.labels, self.frequency_hz, self.damping_ratio)
+            {"kind": "oscillatory", "label": lab, "frequency_hz": float(f), "damping_ratio": float(z),
+             "lightly_damped": bool(light)}
+            for lab, f, z, light in zip(self.labels, self.frequency_hz, self.damping_ratio, self.lightly_damped)
         ]
         rows += [
-            {"kind": "overdamped", "label": lab, "frequency_hz": float(abs(lam) / (2 * np.pi)), "damping_ratio": 1.0}
+            {"kind": "overdamped", "label": lab, "frequency_hz": float(abs(lam) / (2 * np.pi)), "damping_ratio": 1.0,
+             "lightly_damped": False}
             for lab, lam in zip(self.real_labels, self.real_eigenvalues)
         ]
         return rows
@@ -173,4 +223,183 @@ def modes(model) -> ModalAnalysis:
         undamped_frequency_hz=np.sqrt(w2) / (2 * np.pi),
         undamped_shapes=phi,
         undamped_labels=undamped_labels,
+    )
+
+
+# ---------------------------------------------------------------------------
+# lightly damped and undamped modes
+# ---------------------------------------------------------------------------
+
+
+def _oscillatory_poles(model) -> np.ndarray:
+    lam = model.eigen.values
+    return lam[lam.imag > 0]
+
+
+def light_modes(model, analysis: ModalAnalysis | None = None) -> tuple[tuple[str, float, float], ...]:
+    """The lightly damped oscillatory modes (ζ < :data:`LIGHT_DAMPING`), ascending.
+
+    Parameters
+    ----------
+    model : TruckModel
+    analysis : ModalAnalysis, optional
+        ``modes(model)`` if already computed.
+
+    Returns
+    -------
+    tuple of (label, f_d, zeta)
+        Label, damped frequency Im λ/2π (Hz) and damping ratio of each.
+    """
+    poles = _oscillatory_poles(model)
+    # cheap exit from the cached eigenvalues: no modal analysis when every pole is well damped
+    if analysis is None and not np.any(-poles.real < LIGHT_DAMPING * np.abs(poles)):
+        return ()
+    ma = modes(model) if analysis is None else analysis
+    return tuple(
+        (lab, float(f), float(z))
+        for lab, f, z, light in zip(ma.labels, ma.damped_frequency_hz, ma.damping_ratio, ma.lightly_damped)
+        if light
+    )
+
+
+def light_band(f_d: float, zeta: float) -> tuple[float, float]:
+    """The band f_d·(1 ± 3ζ) of a mode, Hz.
+
+    For a single resonance, |H|² ∝ 1/((f − f_d)² + γ²) with γ ≈ ζ·f_d, it
+    holds (2/π)·atan(3) ≈ 80 % of the peak's variance.
+    """
+    half = LIGHT_BAND_WIDTH * max(zeta, 0.0) * f_d
+    return f_d - half, f_d + half
+
+
+# the smallest damping ratio a damper must be able to add, at the top of its slider range, to be named
+_REMEDY_MIN_ZETA = 1e-3
+_REACH_TOL = 1e-8  # cosine below which a mode counts as unobservable or uncontrollable
+
+
+def _damper_rows(model):
+    """(damping parameter name, kinematic row J) of every damper and tire damper of the model's variant."""
+    index = {name: i for i, name in enumerate(model.dofs)}
+    for element in VARIANTS[model.variant].elements:
+        if isinstance(element, SpringDamper) and element.c:
+            yield element.c, element.a.row(model.values, index) - element.b.row(model.values, index)
+        elif isinstance(element, Tire) and element.c:
+            yield element.c, element.wheel.row(model.values, index)
+
+
+def damping_remedy(model, shape: np.ndarray, omega: float) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Which damping parameters would damp a mode, most effective first.
+
+    To first order a damper c on the row J adds ζ ≈ c·|Jφ|²/(2ω·φᴴMφ) to the
+    mode φ.  A parameter counts when its slider's top value (its soft upper
+    bound) would add at least 0.001.
+
+    Parameters
+    ----------
+    model : TruckModel
+    shape : ndarray (n_dof,), complex
+        Displacement mode shape φ.
+    omega : float
+        |λ| of the mode, rad/s.
+
+    Returns
+    -------
+    (zero, acting) : tuple of str, tuple of str
+        The acting parameters whose value is 0 now, and all acting parameters.
+    """
+    phi = np.asarray(shape, dtype=complex)
+    modal_mass = float(np.real(np.conj(phi) @ model.M @ phi))
+    per_unit: dict[str, float] = {}
+    for name, J in _damper_rows(model):
+        per_unit[name] = per_unit.get(name, 0.0) + abs(J @ phi) ** 2 / (2.0 * omega * modal_mass)
+    reach = {}
+    for name, dz in per_unit.items():
+        spec = SPECS_BY_NAME[name]
+        top = (spec.softbounds or spec.bounds)[1]
+        if dz * top >= _REMEDY_MIN_ZETA:
+            reach[name] = dz * top
+    # stable sort on a rounded key: equal dampers (c_t2, c_t3) keep the variant's order
+    acting = tuple(sorted(reach, key=lambda n: -float(f"{reach[n]:.6g}")))
+    return tuple(n for n in acting if model.values[n] == 0.0), acting
+
+
+def _reaches(model, lam: complex, outputs) -> bool:
+    """Does the pole ``lam`` appear in the road-to-``outputs`` transfer (controllable and observable)?"""
+    A = model.A
+    eig = model.eigen
+    v = eig.vectors[:, int(np.argmin(np.abs(eig.values - lam)))]
+    # left eigenvector: the null vector of (A − λI)ᴴ (SVD: robust even where V is ill-conditioned)
+    w_h = np.linalg.svd(A - lam * np.eye(A.shape[0]))[0][:, -1].conj()
+    B, C = model.B, model.outputs.C[model.outputs.index(outputs)]
+    controllable = np.linalg.norm(w_h @ B) > _REACH_TOL * np.linalg.norm(B)
+    observable = np.abs(C @ v) > _REACH_TOL * np.linalg.norm(C, axis=1) * np.linalg.norm(v)
+    return bool(controllable and np.any(observable))
+
+
+def _range_text(values: np.ndarray, unit: str) -> str:
+    lo, hi = float(values.min()), float(values.max())
+    return f"{lo:.3g} {unit}" if lo == hi else f"{lo:.3g}–{hi:.3g} {unit}"
+
+
+@single_blas_thread
+def check_random_road_damping(model, speeds, n_min: float, n_max: float, outputs,
+                              analysis: ModalAnalysis | None = None) -> None:
+    """Raise ValueError when an undamped mode makes a random-road variance infinite.
+
+    A mode with ζ < :data:`UNDAMPED_ZETA` whose damped frequency lies in the
+    temporal band v·n_min .. v·n_max of any speed, and which the road excites
+    and ``outputs`` see, has |H|² ~ 1/(f − f_d)² there: not integrable.
+
+    Parameters
+    ----------
+    model : TruckModel
+    speeds : array_like (n_s,)
+        m/s.
+    n_min, n_max : float
+        Spatial band of the road, cycles/m (``n_max`` may be ``math.inf``).
+    outputs : sequence of str
+        The outputs whose variance is asked for.
+    analysis : ModalAnalysis, optional
+        ``modes(model)`` if already computed.
+
+    Raises
+    ------
+    ValueError
+        Naming the variant, each such mode (label, f [Hz], ζ), that its
+        random-road variance is infinite, and the damping parameters now zero
+        that would damp it.
+    """
+    poles = _oscillatory_poles(model)
+    if analysis is None and not np.any(-poles.real < UNDAMPED_ZETA * np.abs(poles)):
+        return  # the usual case, decided from the cached eigenvalues alone
+    ma = modes(model) if analysis is None else analysis
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    f_d = ma.damped_frequency_hz
+    found = []
+    for k in np.flatnonzero(ma.damping_ratio < UNDAMPED_ZETA):
+        in_band = (v * n_min <= f_d[k]) & (f_d[k] <= v * n_max)
+        if np.any(in_band) and _reaches(model, ma.eigenvalues[k], outputs):
+            found.append((k, v[in_band]))
+    if not found:
+        return
+    texts = []
+    for k, at in found:
+        zero, acting = damping_remedy(model, ma.shapes[:, k], float(np.abs(ma.eigenvalues[k])))
+        if zero:
+            remedy = f"would be damped by {', '.join(zero)} (zero now; most effective first)"
+        elif acting:
+            remedy = f"would be damped by raising {', '.join(acting)}"
+        else:
+            remedy = f"no damper of {model.variant} acts on it"
+        where = "" if v.size == 1 else f", in the band at {_range_text(at, 'm/s')}"
+        zeta = float(ma.damping_ratio[k])
+        zeta_text = "0" if abs(zeta) < 1e-12 else f"{zeta:.2g}"  # rounding noise of an exactly undamped mode
+        texts.append(f"'{ma.labels[k]}' at {f_d[k]:.3g} Hz, ζ = {zeta_text}{where}, {remedy}")
+    band = f"{v.min() * n_min:.3g}..{v.max() * n_max:.3g} Hz"
+    at_speed = f"at {v[0]:g} m/s" if v.size == 1 else f"over {v.min():g}–{v.max():g} m/s"
+    plural = "s" if len(found) > 1 else ""
+    raise ValueError(
+        f"{model.variant}: undamped mode{plural} (ζ < {UNDAMPED_ZETA:g}) inside the random road's temporal band "
+        f"({band} {at_speed}), so the random-road variance is infinite and no r.m.s., a_w or DLC exists: "
+        + "; ".join(texts) + "."
     )

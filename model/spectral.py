@@ -31,6 +31,7 @@ import numpy as np
 
 from .frequency import delayed_sum, transfer
 from . import _checks
+from .modal import LIGHT_DAMPING, UNDAMPED_ZETA, check_random_road_damping, light_band, light_modes, modes
 from .road import RandomRoad, axle_positions
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN, road_psd
 from .roughness import road_class as canonical_class
@@ -48,6 +49,8 @@ __all__ = [
     "combined_response",
     "band_variance",
     "response_channels",
+    "merge_intervals",
+    "sub_band_variance",
 ]
 
 #: Outputs every ride metric needs: the seat acceleration and the three tire forces.
@@ -99,7 +102,9 @@ def integration_grid(model, f_lo: float, f_hi: float, n_points: int) -> np.ndarr
     parts = [np.geomspace(f_lo, f_top, n_points), [_TAIL_FIT_RATIO * f_top]]
     rel_step = math.log(f_top / f_lo) / (n_points - 1)  # log-grid spacing, relative
     for fd, gamma in zip(f_modes, np.abs(poles.real) / (2 * np.pi)):
-        if gamma < _POLE_MAX_RELATIVE_WIDTH * fd:
+        # an undamped pole (γ ≈ 0, e.g. exactly 0.0) needs no cluster: inside the band it has
+        # been rejected (infinite variance), outside it the cluster would be dropped anyway
+        if UNDAMPED_ZETA * fd <= gamma < _POLE_MAX_RELATIVE_WIDTH * fd:
             # flanks reach where the cluster spacing (step × distance) matches the log grid
             reach = max(2.0, rel_step * fd / (_POLE_STEP * gamma))
             u_max = math.asinh(reach)
@@ -243,6 +248,64 @@ def response_channels(model, f: np.ndarray, names: Sequence[str]) -> tuple[np.nd
     return np.concatenate([H, extra], axis=1), list(names) + list(DERIVED_CHANNELS)
 
 
+def merge_intervals(intervals) -> list[tuple[float, float]]:
+    """The union of closed intervals (lo, hi) as sorted, disjoint intervals."""
+    merged: list[list[float]] = []
+    for lo, hi in sorted(intervals):
+        if merged and lo <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], hi)
+        else:
+            merged.append([lo, hi])
+    return [(lo, hi) for lo, hi in merged]
+
+
+def sub_band_variance(
+    f: np.ndarray,
+    Hc: np.ndarray,
+    Gu: np.ndarray,
+    speeds: np.ndarray,
+    n_lo: float,
+    n_hi: float,
+    intervals,
+) -> np.ndarray:
+    """Variance (n_s, n_ch) inside the union of ``intervals`` (Hz), clipped to each speed's band.
+
+    The same quadrature as :func:`band_variance` (trapezoid in ln f, exact at
+    the edges), on the grid cells the intervals cover only: a few percent of
+    the grid for lightly damped bands, so it costs little.
+
+    Parameters
+    ----------
+    f : ndarray (n_f,)
+        Integration grid, Hz.
+    Hc : ndarray (n_s, n_f, n_ch)
+        Single-profile response on the grid.
+    Gu : ndarray (n_s, n_f)
+        Temporal road PSD on the grid.
+    speeds : ndarray (n_s,)
+    n_lo, n_hi : float
+        Spatial band, cycles/m.
+    intervals : iterable of (lo, hi)
+        Frequency bands, Hz (overlaps are counted once).
+    """
+    out = np.zeros((speeds.size, Hc.shape[2]))
+    lo_s, hi_s = speeds * n_lo, np.minimum(speeds * n_hi, f[-1])
+    for lo, hi in merge_intervals(intervals):
+        a, b = np.maximum(lo, lo_s), np.minimum(hi, hi_s)
+        ok = b > a
+        if not np.any(ok):
+            continue
+        k0 = max(int(np.searchsorted(f, a[ok].min())) - 1, 0)
+        k1 = min(int(np.searchsorted(f, b[ok].max())) + 1, f.size)
+        fs = f[k0:k1]
+        xa = np.log(np.where(ok, a, fs[0]))
+        xb = np.where(ok, np.log(np.where(ok, b, fs[0])), xa)  # empty band: a = b, zero weight
+        w = trapezoid_weights(np.log(fs), xa, xb) * fs[None, :]
+        S = np.abs(Hc[:, k0:k1]) ** 2 * Gu[:, k0:k1, None]
+        out += np.einsum("sk,skc->sc", w, S)
+    return np.maximum(out, 0.0)
+
+
 @dataclass(frozen=True, eq=False)
 class RoadSpectra:
     """Band r.m.s. and spectra of several channels at several speeds on one random road.
@@ -259,6 +322,12 @@ class RoadSpectra:
         Single-profile response H_comb on the grid.
     road_psd : ndarray (n_s, n_f)
         Temporal road PSD G_u on the grid (also outside the band), m²/Hz.
+    speeds : ndarray (n_s,) or None
+        m/s.
+    n_band : (float, float) or None
+        Spatial band, cycles/m.
+    light_modes : tuple of (label, f_d, zeta)
+        The model's lightly damped modes (ζ < :data:`model.modal.LIGHT_DAMPING`).
     """
 
     f_hz: np.ndarray
@@ -266,10 +335,29 @@ class RoadSpectra:
     sigma: np.ndarray
     combined: np.ndarray
     road_psd: np.ndarray
+    speeds: np.ndarray | None = None
+    n_band: tuple[float, float] | None = None
+    light_modes: tuple[tuple[str, float, float], ...] = ()
 
     def rms(self, name: str) -> np.ndarray:
         """r.m.s. of one channel at every speed, (n_s,)."""
         return self.sigma[:, self.channels.index(name)]
+
+    def band_share(self, intervals) -> np.ndarray:
+        """Share (n_s, n_ch) of each channel's variance inside the union of ``intervals`` (Hz); 0 where σ = 0."""
+        part = sub_band_variance(self.f_hz, self.combined, self.road_psd, self.speeds, *self.n_band, intervals)
+        var = self.sigma**2
+        return np.divide(part, var, out=np.zeros_like(part), where=var > 0)
+
+    def mode_shares(self) -> np.ndarray:
+        """Share (n_modes, n_s, n_ch) of the variance in each lightly damped mode's band f_d·(1 ± 3ζ)."""
+        return np.array([self.band_share([light_band(f, z)]) for _, f, z in self.light_modes]).reshape(
+            len(self.light_modes), *self.sigma.shape
+        )
+
+    def light_share(self) -> np.ndarray:
+        """Share (n_s, n_ch) of the variance in the union of the lightly damped modes' bands."""
+        return self.band_share([light_band(f, z) for _, f, z in self.light_modes])
 
 
 def random_road_band(road, n_min: float | None = None, n_max: float | None = None) -> tuple[str, float, float]:
@@ -316,8 +404,25 @@ def random_road_spectra(
     Returns
     -------
     RoadSpectra
+
+    Raises
+    ------
+    ValueError
+        When an undamped mode (ζ < :data:`model.modal.UNDAMPED_ZETA`) lies in
+        the band of a speed: its variance is infinite (see
+        :func:`model.modal.check_random_road_damping`).
     """
+    poles = model.eigen.values
+    poles = poles[poles.imag > 0]
+    # one modal analysis, only when a lightly damped pole exists (the cached eigenvalues tell)
+    analysis = modes(model) if np.any(-poles.real < LIGHT_DAMPING * np.abs(poles)) else None
+    if analysis is not None:
+        check_random_road_damping(model, speeds, n_min, n_max, outputs, analysis)
     f = integration_grid(model, speeds[0] * n_min, speeds[-1] * n_max, n_points)
     H, channels = response_channels(model, f, outputs)
     var, Hc, Gu = band_variance(f, H, axle_positions(model.values), speeds, road_class, n_min, n_max, channels)
-    return RoadSpectra(f, tuple(channels), np.sqrt(var), Hc, Gu)
+    light = light_modes(model, analysis) if analysis is not None else ()
+    # only the modes whose band reaches into the swept band matter
+    f_lo, f_hi = speeds[0] * n_min, speeds[-1] * n_max
+    light = tuple(m for m in light if light_band(m[1], m[2])[1] >= f_lo and light_band(m[1], m[2])[0] <= f_hi)
+    return RoadSpectra(f, tuple(channels), np.sqrt(var), Hc, Gu, speeds, (n_min, n_max), light)

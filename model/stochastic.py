@@ -19,6 +19,7 @@ import numpy as np
 
 from . import _checks
 from .comfort import comfort_class
+from .modal import LIGHT_SHARE
 from .loads import StaticLoads, static_axle_loads
 from .road import RandomRoad, axle_positions
 from .spectral import CORE_OUTPUTS, combined_response, random_road_band, random_road_spectra, response_channels, temporal_psd
@@ -29,7 +30,11 @@ __all__ = [
     "random_road_response",
     "stationary_vdv",
     "stationary_msdv",
+    "LIGHT_METRICS",
 ]
+
+#: The derived metrics of :attr:`StochasticResponse.light_modes` and the channels they come from.
+LIGHT_METRICS: dict[str, str] = {"a_w": "Wk·a_z_s", "dlc1": "F_t1", "dlc2": "F_t2", "dlc3": "F_t3"}
 
 #: Outputs reported by :func:`random_road_response` unless asked otherwise.
 DEFAULT_OUTPUTS: tuple[str, ...] = ("z_ch", "th_ch", "a_z_ch", "a_z_s", "F_t1", "F_t2", "F_t3")
@@ -94,6 +99,15 @@ class StochasticResponse:
     road_psd : ndarray (n_f,)
         Road height PSD seen by axle 1, m²/Hz (zero outside the band).
     units : dict
+    light_modes : dict
+        Each reported output, and the metrics "a_w" (Wk-weighted seat) and
+        "dlc1".."dlc3" (tire forces) → tuple of (mode label, f_hz, zeta,
+        share) for every lightly damped mode (ζ < 0.02) whose band
+        f_d·(1 ± 3ζ) carries at least 10 % of that quantity's variance
+        (f_hz is the damped frequency f_d); ``()`` when none.  For a single
+        resonance that band holds (2/π)·atan(3) ≈ 80 % of the peak's
+        variance, so a large share means the r.m.s. scales with the small,
+        uncertain damping (≈ 1/√ζ).  See :meth:`warnings`.
     """
 
     variant: str
@@ -119,6 +133,20 @@ class StochasticResponse:
     seat_psd_wk: np.ndarray
     road_psd: np.ndarray
     units: dict = field(default_factory=dict)
+    light_modes: dict = field(default_factory=dict)
+
+    def warnings(self) -> list[str]:
+        """One sentence per (quantity, lightly damped mode) of :attr:`light_modes`, largest share first.
+
+        E.g. ``"a_w: 35 % of the variance is in the lightly damped mode 'beam walk (wheels 2, 3 in
+        anti-phase)' (6.97 Hz, ζ = 0.00065); the r.m.s. depends on that small damping"``.
+        """
+        items = [(share, name, label, f, z) for name, found in self.light_modes.items() for label, f, z, share in found]
+        return [
+            f"{name}: {100 * share:.0f} % of the variance is in the lightly damped mode '{label}' "
+            f"({f:.3g} Hz, ζ = {z:.2g}); the r.m.s. depends on that small damping"
+            for share, name, label, f, z in sorted(items, key=lambda item: -item[0])
+        ]
 
     def psd_of(self, output: str) -> np.ndarray:
         """PSD of one output on ``f_hz``."""
@@ -192,6 +220,17 @@ def random_road_response(
     Returns
     -------
     StochasticResponse
+        Its ``light_modes`` / ``warnings()`` name the lightly damped modes
+        (ζ < 0.02) that carry at least 10 % of a variance.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument; and when an undamped mode (ζ < 1e-6,
+        :data:`model.modal.UNDAMPED_ZETA`) lies inside the road's temporal
+        band: its random-road variance is infinite.  The message names the
+        variant, the mode, its frequency and ζ, and the damping parameters,
+        now zero, that would damp it.
     """
     cls, lo, hi = random_road_band(road_class, n_min, n_max)
     v = _checks.speed(speed)
@@ -225,6 +264,17 @@ def random_road_response(
     imb_static = float((S[1] - S[2]) / static.mean_rear)
     imb_dyn = float(sigma["F_t2−F_t3"] / static.mean_rear)
     a_w = float(sigma["Wk·a_z_s"])
+    # variance share of each lightly damped mode's band, per reported quantity
+    shares = spectra.mode_shares()[:, 0, :]  # (n_modes, n_ch)
+    keys = {**{n: n for n in names}, **LIGHT_METRICS}
+    light = {
+        key: tuple(
+            (label, f, z, float(shares[k, column[channel]]))
+            for k, (label, f, z) in enumerate(spectra.light_modes)
+            if shares[k, column[channel]] >= LIGHT_SHARE
+        )
+        for key, channel in keys.items()
+    }
     return StochasticResponse(
         variant=model.variant,
         road_class=cls,
@@ -249,4 +299,5 @@ def random_road_response(
         seat_psd_wk=S_out[:, column["Wk·a_z_s"]],
         road_psd=Gu_out,
         units={n: model.outputs.units[n] for n in names},
+        light_modes=light,
     )

@@ -11,7 +11,7 @@ only the axle delays s_i/v and the road.
   :class:`~model.road.ProfileRoad`) is crossed once at every speed: the
   feature under axle 1 is transformed by one FFT per speed, multiplied by the
   delayed sum Σ_i H_i e^{−sτ_i} and brought back to time by an inverse FFT,
-  all speeds at once.
+  all speeds at once (:mod:`model._sweep_profile`).
 
 :func:`max_safe_speed` turns the per-speed metrics into the highest speed that
 is both comfortable and keeps every tire on the ground.
@@ -21,22 +21,20 @@ Pure numerics: numpy and scipy.
 
 from __future__ import annotations
 
-import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
-import scipy.fft
 
 from . import _checks
+from ._sweep_profile import MAX_RECORD_TIME, profile_crossings
 from .comfort import COMFORT_BANDS, comfort_class
-from .frequency import delayed_sum, transfer
 from .loads import StaticLoads, static_axle_loads
-from .road import DistanceRoad, RandomRoad, TimeRoad, axle_positions
+from .modal import LIGHT_SHARE
+from .road import DistanceRoad, RandomRoad, TimeRoad
 from .spectral import CORE_OUTPUTS, random_road_band, random_road_spectra
 from .stochastic import N_POINTS_RANGE, stationary_msdv, stationary_vdv
-from .weighting import weighting_gain, weighting_response
 
 __all__ = [
     "DEFAULT_COMFORT_THRESHOLD",
@@ -49,17 +47,6 @@ __all__ = [
 
 #: Default "a little uncomfortable" upper bound of ISO 2631-1 Annex C (m/s²).
 DEFAULT_COMFORT_THRESHOLD = COMFORT_BANDS[1].upper
-
-# Profile sweep: an exponential window e^{−σt} (σ from e^{−σT} = 1e-6 over the FFT
-# period T) keeps the periodic FFT from wrapping lightly damped ringing back onto
-# the start; the padding lets the slow Wf weighting (0.08 Hz high pass, decay
-# rate 0.36 1/s) die out within the period.
-_WRAP_ATTENUATION = 1e-6
-_WEIGHTING_PAD = 20.0  # s
-# Speeds are crossed in chunks of at most this many samples (speeds × FFT length),
-# so a long profile at many speeds stays within a few hundred MB.
-_CHUNK_SAMPLES = 2**21
-_MAX_FFT_SAMPLES = 2**24
 
 
 # ---------------------------------------------------------------------------
@@ -152,13 +139,15 @@ class VariantSweep:
     speeds : ndarray
     a_w : ndarray
         Wk-weighted seat r.m.s., m/s² (random road: stationary σ_w; profile:
-        sqrt(weighted energy of the crossing / record duration)).
+        sqrt(weighted energy of the crossing / record duration); with
+        ``record_time``, the r.m.s. over the record, as ``ride_comfort``).
     a_wf : ndarray
         Wf-weighted seat r.m.s., same convention, m/s².
     vdv : ndarray
-        m/s^1.75 (random road: a_w·(3T)^¼ over T = route/v; profile: the crossing).
+        m/s^1.75 (random road: a_w·(3T)^¼ over T = route/v; profile: the
+        crossing, or the record with ``record_time``).
     msdv : ndarray
-        m/s^1.5 (random road: a_wf·√T; profile: the crossing).
+        m/s^1.5 (random road: a_wf·√T; profile: as vdv).
     comfort : tuple of str
         ISO 2631-1 Annex C class of a_w.
     dlc : ndarray (n, 3)
@@ -183,6 +172,16 @@ class VariantSweep:
         Highest acceptable speed (see :func:`max_safe_speed`).
     record_duration : ndarray or None
         Profile only: record duration at each speed, s.
+    light_share : dict
+        ``"a_w"`` and ``"dlc"`` → (n_speeds,) share of the variance (random
+        road) or energy (profile: the FFT energy spectrum of the Wk-weighted
+        seat acceleration, and of each tire force over the record) inside the
+        bands of the lightly damped modes (ζ < 0.02), f_d·(1 ± 3ζ) (profile:
+        at least ±1/T_rec, the resolution of the record); ``"dlc"`` is the
+        largest of the three tires.  Zeros when the variant has no lightly
+        damped mode.
+    light_modes : tuple of (label, f_d, zeta)
+        The lightly damped modes whose bands ``light_share`` counts.
     """
 
     variant: str
@@ -203,6 +202,13 @@ class VariantSweep:
     static: StaticLoads
     limit: SpeedLimit
     record_duration: np.ndarray | None = None
+    light_share: dict = field(default_factory=dict)
+    light_modes: tuple[tuple[str, float, float], ...] = ()
+
+    @property
+    def light_flags(self) -> dict[str, np.ndarray]:
+        """``"a_w"``/``"dlc"`` → (n_speeds,) bool: light_share >= 0.10, the r.m.s. there hinges on a small damping."""
+        return {key: share >= LIGHT_SHARE for key, share in self.light_share.items()}
 
 
 @dataclass(frozen=True, eq=False)
@@ -247,8 +253,11 @@ class SpeedSweep:
         return tuple(self.results)
 
 
-def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_total, static, threshold, record=None):
+def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_total, static, threshold, record=None,
+                    light_share=None, light=()):
     S = static.forces
+    if light_share is None:
+        light_share = {"a_w": np.zeros(speeds.size), "dlc": np.zeros(speeds.size)}
     margin = np.min(min_total / S[None, :], axis=1)
     return VariantSweep(
         variant=variant,
@@ -269,6 +278,8 @@ def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_tot
         static=static,
         limit=max_safe_speed(speeds, a_w, margin, threshold),
         record_duration=record,
+        light_share=light_share,
+        light_modes=tuple(light),
     )
 
 
@@ -279,67 +290,26 @@ def _random_sweep_variant(model, speeds, road_class, lo, hi, n_points, route_len
     tire = np.column_stack([spectra.rms(n) for n in ("F_t1", "F_t2", "F_t3")])
     a_w, a_wf = spectra.rms("Wk·a_z_s"), spectra.rms("Wf·a_z_s")
     T = route_length / speeds
+    share = spectra.light_share()  # (n_s, n_ch); only the few grid cells of the light bands
+    channel = {name: j for j, name in enumerate(spectra.channels)}
+    light_share = {
+        "a_w": share[:, channel["Wk·a_z_s"]],
+        "dlc": share[:, [channel[n] for n in ("F_t1", "F_t2", "F_t3")]].max(axis=1),
+    }
     return _variant_result(
         model.variant, speeds, a_w, a_wf,
         stationary_vdv(a_w, T), stationary_msdv(a_wf, T),
         tire / S[None, :], spectra.rms("F_t2−F_t3") / static.mean_rear,
-        S[None, :] - 3.0 * tire, static, threshold,
+        S[None, :] - 3.0 * tire, static, threshold, None, light_share, spectra.light_modes,
     )
 
 
-def _profile_sweep_variant(model, road, speeds, dt, lead_time, settle_time, phase, threshold) -> VariantSweep:
-    """One crossing of a distance road at every speed, by FFT, from rest."""
-    positions = axle_positions(model.values)
-    x_start, x_end = road.extent
-    record = lead_time + (x_end - x_start + positions[-1]) / speeds + settle_time
-    n = scipy.fft.next_fast_len(int(math.ceil((record.max() + _WEIGHTING_PAD) / dt)), real=True)
-    if n > _MAX_FFT_SAMPLES:
-        raise ValueError(
-            f"the crossing of this road ({x_end - x_start:g} m) at {speeds[0]:g} m/s needs {n} samples of dt = {dt:g} s; "
-            f"at most {_MAX_FFT_SAMPLES} allowed: raise the lowest speed or dt, or shorten the road"
-        )
-    t = np.arange(n) * dt
-    sigma = -math.log(_WRAP_ATTENUATION) / (n * dt)
-    window = np.exp(-sigma * t)
-    f = scipy.fft.rfftfreq(n, dt)
-    s = sigma + 2j * np.pi * f
-    H = transfer(model, s, CORE_OUTPUTS)  # speed independent, in the exponentially damped domain
-    # ISO weightings of the seat acceleration in the frequency domain
-    if phase == "zero":
-        Wk, Wf = weighting_gain("Wk", f), weighting_gain("Wf", f)
-    else:
-        Wk, Wf = weighting_response("Wk", f), weighting_response("Wf", f)
-    # the truck approaches at rest on level road at the height where the feature starts
-    level = float(road.height_at(x_start))
-    static = static_axle_loads(model)
-    S = static.forces
-
-    def cross(v: np.ndarray, rec: np.ndarray) -> tuple[np.ndarray, ...]:
-        # axle 1 meets x_start at lead_time at every speed
-        u1 = road.height_at(x_start + v[:, None] * (t[None, :] - lead_time)) - level
-        Y = np.swapaxes(delayed_sum(H, s, positions[None, :] / v[:, None]), 1, 2)  # (n_v, 4, n_f)
-        y = scipy.fft.irfft(Y * scipy.fft.rfft(u1 * window, axis=1)[:, None, :], n=n, axis=-1) / window  # from rest
-        A = scipy.fft.rfft(y[:, 0], axis=1)
-        awk = scipy.fft.irfft(A * Wk, n=n, axis=1)
-        awf = scipy.fft.irfft(A * Wf, n=n, axis=1)
-        in_record = t[None, :] <= rec[:, None] + 1e-9  # the samples of time_grid(rec, dt)
-        F = y[:, 1:4]  # (n_v, 3, n)
-        count = in_record.sum(axis=1)
-        diff = np.where(in_record, F[:, 1] - F[:, 2], 0.0)
-        return (
-            np.sqrt(np.sum(awk**2, axis=1) * dt / rec),  # a_w
-            np.sqrt(np.sum(awf**2, axis=1) * dt / rec),  # a_wf
-            (np.sum(awk**4, axis=1) * dt) ** 0.25,  # vdv
-            np.sqrt(np.sum(awf**2, axis=1) * dt),  # msdv
-            np.sqrt(np.sum(np.where(in_record[:, None], F**2, 0.0), axis=2) / count[:, None]) / S[None, :],  # dlc
-            np.sqrt(np.sum(diff**2, axis=1) / count) / static.mean_rear,  # imbalance
-            S[None, :] + np.min(np.where(in_record[:, None], F, np.inf), axis=2),  # min total load
-        )
-
-    chunk = max(1, _CHUNK_SAMPLES // n)
-    parts = [cross(speeds[i : i + chunk], record[i : i + chunk]) for i in range(0, speeds.size, chunk)]
-    a_w, a_wf, vdv, msdv, dlc, imb, min_total = (np.concatenate(p) for p in zip(*parts))
-    return _variant_result(model.variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb, min_total, static, threshold, record)
+def _profile_sweep_variant(model, road, speeds, dt, lead_time, settle_time, phase, threshold,
+                           record_time=None) -> VariantSweep:
+    """One crossing of a distance road at every speed, by FFT, from rest (:mod:`model._sweep_profile`)."""
+    c = profile_crossings(model, road, speeds, dt, lead_time, settle_time, phase, record_time)
+    return _variant_result(model.variant, speeds, c.a_w, c.a_wf, c.vdv, c.msdv, c.dlc, c.imbalance, c.min_total_load,
+                           c.static, threshold, c.record, c.light_share, c.light_modes)
 
 
 def speed_sweep(
@@ -356,7 +326,8 @@ def speed_sweep(
     dt: float = 0.004,
     lead_time: float = 1.0,
     settle_time: float = 5.0,
-    weighting_phase: str = "zero",
+    weighting_phase: str | None = None,
+    record_time: float | None = None,
 ) -> SpeedSweep:
     """Seat comfort, motion sickness and tire loads of several variants over a range of speeds.
 
@@ -387,13 +358,39 @@ def speed_sweep(
     attenuated 1e-6) stops lightly damped ringing from wrapping onto the start
     of the periodic FFT record, which is padded 20 s beyond the longest
     record.  The ISO weightings are applied in the frequency domain:
-    ``weighting_phase="zero"`` (default) multiplies by |W(f)|, a zero-phase,
-    non-causal filter; ``"causal"`` by the complex analog W(j2πf), as an
-    instrument would.  The weighted energy, and so a_w and MSDV, is the same
-    for both (Parseval); VDV (fourth power) depends on the phase.  VDV and
+    ``weighting_phase="zero"`` (default without ``record_time``) multiplies
+    by |W(f)|, a zero-phase, non-causal filter; ``"causal"`` (default with
+    ``record_time``) by the complex analog W(j2πf), as an instrument would.
+    The weighted energy, and so a_w and MSDV, is the same for both
+    (Parseval); VDV (fourth power) depends on the phase.  VDV and
     MSDV are doses of the whole crossing; a_w = sqrt(weighted energy / T_rec).
     DLC, the imbalance and the minimum total tire load (lift-off when
     <= 0) are taken over the record.
+
+    One record for sweep and run: with ``record_time`` every speed's record
+    is exactly [0, record_time] (axle 1 still meets the feature at
+    ``lead_time``; ``settle_time`` is not used), and every metric is taken
+    over that record's samples t_k = k·dt <= record_time, as for a time
+    simulation of that duration: a_w = sqrt(mean of the Wk-weighted seat
+    acceleration²), a_wf likewise, VDV and MSDV sums over the record, DLC
+    the record r.m.s. over S_i.  The weightings are then causal unless
+    ``weighting_phase`` says otherwise: a record cut off at a fixed time
+    keeps only what a causal filter has put into it (the zero-phase Wf
+    differs by about 0.5 % over 25 s, VDV by 2 %).  So
+    ``speed_sweep(p, ..., road=bump, record_time=duration,
+    lead_time=start_time, dt=run_dt)`` gives, at the run's speed, the a_w,
+    a_wf, VDV and MSDV of ``model.comfort.ride_comfort`` and the DLC of
+    ``model.loads.tire_load_report`` of ``simulate`` on
+    ``time_grid(duration, run_dt)`` (to a few 1e-4: the run's weightings are
+    digital filters).  A record shorter than the crossing cuts it off, as
+    the run would.  Without ``record_time`` (the default) the record ends
+    ``settle_time`` after axle 3 leaves the feature and a_w is the weighted
+    energy of the whole crossing over that duration.
+
+    Light damping.  Each :class:`VariantSweep` carries ``light_share``, the
+    share of the variance (random road) or energy (profile) of a_w and of
+    the tire loads (the worst tire) in the bands f_d·(1 ± 3ζ) of its lightly
+    damped modes (ζ < 0.02), and ``light_flags``, that share >= 0.10.
 
     Parameters
     ----------
@@ -421,8 +418,12 @@ def speed_sweep(
     lead_time, settle_time : float
         Profile: time before axle 1 meets the feature and after axle 3
         leaves it, s, in [0, 600].
-    weighting_phase : {"zero", "causal"}
-        Profile: how the weightings are applied (see above).
+    weighting_phase : {"zero", "causal"}, optional
+        Profile: how the weightings are applied (see above); default "zero",
+        or "causal" with ``record_time``.
+    record_time : float, optional
+        Profile: the record length of every speed, s, in [dt, 3600]
+        (default: lead_time + crossing + settle_time).  Not for a random road.
 
     Returns
     -------
@@ -432,8 +433,10 @@ def speed_sweep(
     Raises
     ------
     ValueError
-        For a bad argument (the message names it), an unknown variant, or a
-        road that cannot be swept in speed.
+        For a bad argument (the message names it), an unknown variant, a
+        road that cannot be swept in speed, or, on a random road, an undamped
+        mode (ζ < 1e-6) inside the road's band, whose variance is infinite
+        (see :func:`model.modal.check_random_road_damping`).
     """
     from .parameters import TruckParameters
     from .system import build_model
@@ -450,6 +453,9 @@ def speed_sweep(
     models = {name: build_model(parameters, name) for name in variants}
 
     if isinstance(road, (str, RandomRoad)):
+        if record_time is not None:
+            raise ValueError("record_time applies to a road defined in distance (Bump, ProfileRoad); "
+                             "a random-road sweep is stationary (its VDV/MSDV use route_length)")
         cls, lo, hi = random_road_band(road, n_min, n_max)
         road = road if isinstance(road, RandomRoad) else cls
         n_points = _checks.integer(n_points, "n_points", *N_POINTS_RANGE)
@@ -462,10 +468,14 @@ def speed_sweep(
         dt = _checks.positive(dt, "dt", "s", 0.02)
         lead_time = _checks.nonnegative(lead_time, "lead_time", "s", 600.0)
         settle_time = _checks.nonnegative(settle_time, "settle_time", "s", 600.0)
+        if weighting_phase is None:
+            weighting_phase = "zero" if record_time is None else "causal"
         _checks.choice(weighting_phase, "weighting_phase", ("zero", "causal"))
+        if record_time is not None:
+            record_time = _checks.number(record_time, "record_time", "s", low=dt, high=MAX_RECORD_TIME)
         route, kind = None, "profile"
         results = {
-            name: _profile_sweep_variant(m, road, v, dt, lead_time, settle_time, weighting_phase, threshold)
+            name: _profile_sweep_variant(m, road, v, dt, lead_time, settle_time, weighting_phase, threshold, record_time)
             for name, m in models.items()
         }
     elif isinstance(road, TimeRoad):
