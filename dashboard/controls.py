@@ -57,6 +57,8 @@ def checked_input(state: SessionState, name: str, label: str, **kwargs) -> pn.wi
     box = cls(name=label, value=getattr(state, name), description=state.param[name].doc, **kwargs)
 
     def typed(event):
+        if event.new == getattr(state, name):
+            return  # the box returning to (or showing) the value in use
         if event.new is None or not state.set_checked(name, event.new):
             box.value = getattr(state, name)
 
@@ -101,6 +103,7 @@ class Controls(pn.viewable.Viewer):
         s.param.watch(lambda e: setattr(self.preset_note, "object", PRESETS[e.new]["source"]), "preset")
         s.param.watch(self._sync, "values")
         self._sync()
+        self.road_seed_box = checked_input(s, "road_seed", "random seed (0-10000)")
 
     def _beam(self, event):
         if abs(event.new - (self.state.values["s_3"] - self.state.values["s_2"])) > 1e-12:
@@ -164,7 +167,7 @@ class Controls(pn.viewable.Viewer):
             slider("plateau_length", "plateau length [m]", 0.05),
             slider("start_time", "axle 1 meets the bump at [s]", 0.1),
             pn.widgets.Select.from_param(s.param.road_class, label="ISO 8608 class"),
-            checked_input(s, "road_seed", "random seed (0-10000)"),
+            self.road_seed_box,
             title="Road and bump", sizing_mode="stretch_width",
         )
         sim = pn.Card(

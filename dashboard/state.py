@@ -30,12 +30,14 @@ from model import (
     axle_positions,
     build_model,
     load_road_csv,
+    random_road_response,
     simulate,
     simulate_nonlinear,
     speed_sweep,
     time_grid,
 )
 from model.linearization import METHODS, equivalent_linearization
+from model.modal import light_modes
 from model.time_sweep import time_domain_sweep
 from model.comfort import ride_comfort
 from model.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
@@ -451,15 +453,54 @@ class SessionState(param.Parameterized):
         return result.extras["tires"]
 
     def sweep(self):
-        """Spectral speed sweep of both variants (their linear models), keyed by variant name."""
+        """Spectral speed sweep of both variants (their linear models), keyed by variant name.
+
+        On a road defined in distance every speed's record is the run's: its duration
+        and dt, axle 1 meeting the road's start when it does in the run, so at the
+        run's speed the sweep and the run's own table give the same a_w and DLC.
+        """
         result = self.result
         key = ("sweep", self.comfort_threshold, self.route_length_km)
         if key not in result.extras:
             names = tuple(dict.fromkeys(vr.variant for vr in result.variants.values()))
+            record = {}
+            if isinstance(result.road, DistanceRoad) and not isinstance(result.road, RandomRoad):
+                lead = max(0.0, result.road.extent[0] / result.speed)
+                record = dict(record_time=float(result.t[-1]), lead_time=lead, dt=float(result.t[1] - result.t[0]))
             result.extras[key] = speed_sweep(TruckParameters(**result.parameters), variants=names,
                                              speeds=SWEEP_SPEEDS, road=result.road, comfort_threshold=self.comfort_threshold,
-                                             route_length=1e3 * self.route_length_km)
+                                             route_length=1e3 * self.route_length_km, **record)
         return result.extras[key]
+
+    def random_road_check(self) -> dict:
+        """Per side label, on a random road: (message or None, {metric: warning text}) for the run's speed.
+
+        The message says why no number can be given (an undamped mode in the road's
+        band: infinite variance); the warnings name lightly damped modes that carry
+        most of a metric's variance (ISO a_w, DLC of each tire).
+        """
+        result = self.result
+        if not isinstance(result.road, RandomRoad):
+            return {}
+        if "random_check" not in result.extras:
+            out = {}
+            for label, vr in result.variants.items():
+                try:
+                    response = random_road_response(vr.model, result.road, result.speed, outputs=["a_z_s"]) \
+                        if light_modes(vr.model) else None
+                except ValueError as err:
+                    out[label] = (str(err), {})
+                    continue
+                warnings = {}
+                if response is not None:
+                    for metric, modes in response.light_modes.items():
+                        if modes and metric in ("a_w", "dlc1", "dlc2", "dlc3"):
+                            label_, f, zeta, share = modes[0]
+                            warnings[metric] = (f"{100 * share:.0f} % of its variance is in the lightly damped mode "
+                                                f"'{label_}' ({f:.3g} Hz, ζ = {zeta:.2g})")
+                out[label] = (None, warnings)
+            result.extras["random_check"] = out
+        return result.extras["random_check"]
 
     def time_sweep(self, run: bool = True):
         """Time-domain nonlinear sweep of both variants on the result's distance road, keyed by variant name.

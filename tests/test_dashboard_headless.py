@@ -249,11 +249,18 @@ def test_comfort_view_matches_model(app):
     assert_trace_matches(view.sources[("B", "a_wk")], t, apply_weighting("Wk", r["a_z_s"], 500.0))
     static = static_axle_loads(build_model(TruckParameters(), "9dof")).forces
     assert_trace_matches(view.sources[("B", "F2")], t, (static[1] + r["F_t2"]) / 1e3)
-    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0))
+    # the sweep measures every speed over the run's own record (25 s at 2 ms, axle 1 at the bump after 1 s)
+    record = dict(record_time=25.0, lead_time=1.0, dt=0.002)
+    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0), **record)
     np.testing.assert_allclose(view.sweep_sources["B"].data["aw"], sweep["9dof"].a_w, rtol=1e-9)
     np.testing.assert_allclose(view.sweep_sources["A"].data["dlc"], sweep["8dof"].worst_dlc, rtol=1e-9)
     limit = sweep["9dof"].limit
     assert f"{limit.speed:.3g} m/s" in view.sweep_text.object and limit.limited_by in view.sweep_text.object
+    # one definition: the sweep at the run's speed (frequency domain) is the run's ISO a_w (time domain), and the
+    # run is marked on the sweep at its speed
+    at_run = speed_sweep(TruckParameters(), ("9dof",), [5.0], road=Bump(0.1, 1.0, 1.0), **record)["9dof"]
+    assert at_run.a_w[0] == pytest.approx(ride.a_w, rel=0.01)
+    assert view.run_sources["B"].data["x"] == [5.0] and view.run_sources["B"].data["aw"] == [pytest.approx(ride.a_w)]
 
 
 def test_sweep_uses_the_road_of_the_result_shown(app):
@@ -265,7 +272,8 @@ def test_sweep_uses_the_road_of_the_result_shown(app):
     assert "no road CSV" in app.state.error
     assert isinstance(app.state.result.road, Bump)
     show(app, app.comfort)
-    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0))
+    sweep = speed_sweep(TruckParameters(), ("8dof", "9dof"), SWEEP_SPEEDS, road=Bump(0.1, 1.0, 1.0),
+                        record_time=25.0, lead_time=1.0, dt=0.002)
     np.testing.assert_allclose(app.comfort.sweep_sources["B"].data["aw"], sweep["9dof"].a_w, rtol=1e-9)
     assert "the bump" in app.comfort.sweep_text.object
 
@@ -297,10 +305,15 @@ def test_hidden_tabs_redraw_when_shown(app):
 
 def test_comfort_with_coarse_time_step_explains_itself(app):
     """dt = 10 ms is too coarse for the ISO weightings: a plain message, no crash, plots kept."""
-    app.state.dt = 0.01
     show(app, app.comfort)
-    assert "time step dt of at most 4 ms" in app.state.error
-    assert app.state.result.t[1] == pytest.approx(0.01)
+    assert app.comfort.metrics.object and not app.comfort.status.visible
+    app.state.dt = 0.01
+    # the run itself is valid (every plot shows it); the tab says why it has no ISO figures, and shows none of the old run
+    assert app.state.error == "" and app.state.result.t[1] == pytest.approx(0.01)
+    assert app.comfort.status.visible and "time step dt of at most 4 ms" in app.comfort.status.object
+    assert app.comfort.metrics.object == "" and len(app.comfort.sources[("B", "a_wk")].data["y"]) == 0
+    app.state.dt = 0.002
+    assert not app.comfort.status.visible and "a_w" in app.comfort.metrics.object
 
 
 def test_uploaded_roads_drive_the_sweep(app):

@@ -11,6 +11,7 @@ from bokeh.models import BoxAnnotation, ColumnDataSource, Label, Legend, LegendI
 from model import Bump, DistanceRoad, RandomRoad
 from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 
+from ..controls import checked_input
 from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS
 from .base import TabView
 from .style import DASH, SLOT_COLORS, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
@@ -54,14 +55,17 @@ def time_sweep_text(sweep) -> str:
             "per cent against the spectral curves.\n" + "\n".join(lines))
 
 
-def sweep_road_text(road, route_length_km: float) -> str:
-    """What the sweep drove on."""
+def sweep_road_text(road, route_length_km: float, result=None) -> str:
+    """What the sweep drove on, and over which record."""
     if isinstance(road, RandomRoad):
         return (f"ISO 8608 class {road.road_class} (r.m.s. from the road PSD; VDV and MSDV over a "
                 f"{route_length_km:g} km route)")
-    if isinstance(road, Bump):
-        return "the bump (axle 1 meets it 1 s after the start at every speed)"
-    return "the uploaded profile (axle 1 meets its start 1 s after the start at every speed)"
+    what = "the bump" if isinstance(road, Bump) else "the uploaded profile"
+    if result is None:
+        return what
+    lead = max(0.0, road.extent[0] / result.speed)
+    return (f"{what}, every speed over this run's record ({result.t[-1]:g} s at dt = {1e3 * (result.t[1] - result.t[0]):g} ms, "
+            f"axle 1 reaching the road's start at {lead:.3g} s), so at {result.speed:g} m/s it is this run (★)")
 
 
 class ComfortView(TabView):
@@ -123,6 +127,16 @@ class ComfortView(TabView):
                                                   name=f"{slot} time-domain {col}"))
                 self.td_renderers.append(fig.scatter("x", col, source=src, color=SLOT_COLORS[slot], size=7,
                                                      marker="circle" if slot == "A" else "square", name=f"{slot} time-domain {col} points"))
+        # this run on the sweep (same record: the run's duration, dt and bump timing), and lightly damped speeds
+        self.run_sources = {slot: ColumnDataSource(dict(x=[], aw=[], dlc=[])) for slot in ("A", "B")}
+        self.light_sources = {slot: ColumnDataSource(dict(x=[], aw=[], dlc=[])) for slot in ("A", "B")}
+        for slot in ("A", "B"):
+            for fig, col in ((self.sweep_aw, "aw"), (self.sweep_dlc, "dlc")):
+                fig.scatter("x", col, source=self.run_sources[slot], marker="star", size=16, color=SLOT_COLORS[slot],
+                            line_color="black", name=f"{slot} this run {col}")
+                fig.scatter("x", col, source=self.light_sources[slot], marker="circle", size=9, fill_alpha=0,
+                            line_color="#ff7f0e", line_width=2, name=f"{slot} lightly damped {col}")
+        self.status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
         self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.td_toggle = pn.widgets.Checkbox.from_param(self.state.param.time_sweep_on, label="time-domain nonlinear sweep", width=220)
         self.td_run = pn.widgets.Button(label="Run time-domain sweep", color="primary", width=200,
@@ -130,10 +144,12 @@ class ComfortView(TabView):
         self.td_run.on_click(self._run_time_sweep)
         self.td_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.state.param.watch(self._time_sweep_shown, ["time_sweep_on"])
+        self.typed = {"exposure_hours": checked_input(self.state, "exposure_hours", "daily exposure [h] (0.1-24)", width=170),
+                      "route_length_km": checked_input(self.state, "route_length_km", "route length, random road [km] (0.1-1000)",
+                                                       width=230)}
         self.controls = pn.Row(
             pn.widgets.Select.from_param(self.state.param.comfort_threshold, label="comfort limit a_w [m/s²]", width=220),
-            pn.widgets.FloatInput.from_param(self.state.param.exposure_hours, label="daily exposure [h]", width=160),
-            pn.widgets.FloatInput.from_param(self.state.param.route_length_km, label="route length (random road) [km]", width=200),
+            *self.typed.values(),
         )
         self.state.param.watch(self.schedule, ["result", "comfort_threshold", "exposure_hours", "route_length_km"])
         self.schedule()
@@ -146,14 +162,31 @@ class ComfortView(TabView):
         try:
             comfort = self.state.comfort()
         except ValueError as err:
-            self.state.error = f"Comfort analysis: {err}"
+            # no numbers of an older run beside this one: the table and traces empty, the reason in their place
+            with pn.io.hold():
+                self._say(f"No ISO 2631 figures for this run: {err}")
+                self.metrics.object = ""
+                for src in list(self.sources.values()) + list(self.run_sources.values()):
+                    src.data = {k: [] for k in src.data}
+            self._schedule_sweep()
             return
+        checks = self.state.random_road_check()
         slots = {"A": result.a, "B": result.b}
         with pn.io.hold():
-            rows = []
+            self._say("")
+            rows, warnings = [], []
             for slot, vr in slots.items():
                 c = comfort[vr.label]
                 ride, tires = c["ride"], c["tires"]
+                undamped, light = checks.get(vr.label, (None, {}))
+                if undamped:  # the variance is infinite: a finite-run number would only measure the run's length
+                    rows.append(f"<tr><th>{slot}: {html.escape(vr.label)}</th><td colspan='10' style='color:#b00'>"
+                                f"no number: {html.escape(undamped)}</td></tr>")
+                    self.run_sources[slot].data = dict(x=[], aw=[], dlc=[])
+                    continue
+                warnings += [f"<li>⚠ <b>{slot}: {html.escape(vr.label)}</b>, {'seat a_w' if m == 'a_w' else 'DLC of axle ' + m[-1]}: "
+                             f"{html.escape(text)}; that number hinges on a small, poorly known damping.</li>" for m, text in light.items()]
+                mark = lambda metric: " ⚠" if metric in light else ""  # noqa: E731
                 x, y = decimate_minmax(result.t, c["a_wk"])
                 self.sources[(slot, "a_wk")].data = dict(x=x, y=y)
                 sim = vr.simulation
@@ -161,9 +194,10 @@ class ComfortView(TabView):
                     total = (vr.static_loads.forces[axle - 1] + sim[f"F_t{axle}"]) / 1e3
                     x, y = decimate_minmax(result.t, total)
                     self.sources[(slot, f"F{axle}")].data = dict(x=x, y=y)
-                dlc = ", ".join(f"{d:.2f}" for d in tires.dlc)
+                dlc = ", ".join(f"{d:.2f}{mark(f'dlc{i}')}" for i, d in enumerate(tires.dlc, start=1))
+                self.run_sources[slot].data = dict(x=[result.speed], aw=[ride.a_w], dlc=[float(np.max(tires.dlc))])
                 rows.append(
-                    f"<tr><th>{slot}: {html.escape(vr.label)}</th><td>{ride.a_w:.3f}</td><td>{html.escape(ride.comfort)}</td>"
+                    f"<tr><th>{slot}: {html.escape(vr.label)}</th><td>{ride.a_w:.3f}{mark('a_w')}</td><td>{html.escape(ride.comfort)}</td>"
                     f"<td>{ride.vdv:.2f}</td><td>{ride.msdv:.3f}</td><td>{ride.crest_factor:.1f}</td>"
                     f"<td>{ride.a8:.3f} ({html.escape(ride.a8_status)})</td><td>{ride.motion_sickness_incidence_pct:.1f} %</td>"
                     f"<td>{dlc}</td><td>{tires.imbalance_dynamic_rms:.3f}</td>"
@@ -179,12 +213,21 @@ class ComfortView(TabView):
                 "<th>VDV [m/s^1.75]</th><th>MSDV [m/s^1.5]</th><th>crest</th>"
                 f"<th>A({self.state.exposure_hours:g} h → 8 h) [m/s²]</th><th>motion sickness</th><th>DLC axles 1-3</th>"
                 "<th>imbalance 2-3</th><th>tire lift-off</th></tr>" + "".join(rows) + "</table>"
-                f"<ul style='font-size:9pt'>{notes}</ul><p style='font-size:9pt'>This run: seat vertical acceleration, "
+                + (f"<ul style='font-size:9pt;color:#8a4b00'>{''.join(warnings)}</ul>" if warnings else "")
+                + f"<ul style='font-size:9pt'>{notes}</ul><p style='font-size:9pt'>This run (★ on the sweep): seat vertical acceleration, "
                 f"Wk (a_w, VDV), Wf (MSDV, motion-sickness incidence for a mixed adult population, K_m = 1/3). EU 2002/44/EC "
                 f"whole-body A(8): action {EU_A8_ACTION} m/s², limit {EU_A8_LIMIT} m/s². Imbalance: r.m.s. (F_t2 − F_t3) "
                 "over the mean static rear-axle load.</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+        self._schedule_sweep()
+
+    def _say(self, message: str) -> None:
+        """A message in the tab, where its numbers would be ('' hides it)."""
+        self.status.object = message
+        self.status.visible = bool(message)
+
+    def _schedule_sweep(self) -> None:
         # the sweep (~0.1-0.3 s) follows on the next tick, so the run's own figures show at once
         self.sweep_text.object = "Speed sweep: computing..."
         pn.state.execute(self._refresh_sweep, schedule=True)
@@ -203,7 +246,11 @@ class ComfortView(TabView):
         try:
             sweep = self.state.sweep()
         except ValueError as err:
-            self.state.error = f"Speed sweep: {err}"
+            with pn.io.hold():
+                for src in list(self.sweep_sources.values()) + list(self.light_sources.values()):
+                    src.data = {k: [] for k in src.data}  # no numbers: the curves of an older sweep would mislead
+                self.sweep_text.object = f"**No speed sweep**: {err}"
+            self._time_sweep_shown()
             return
         slots = {"A": result.a, "B": result.b}
         with pn.io.hold():
@@ -212,13 +259,22 @@ class ComfortView(TabView):
             for slot, vr in slots.items():
                 vs = sweep[vr.variant]
                 self.sweep_sources[slot].data = dict(x=vs.speeds, aw=vs.a_w, dlc=vs.worst_dlc)
+                flags = vs.light_flags
+                flagged = flags.get("a_w", np.zeros(vs.speeds.size, bool)) | flags.get("dlc", np.zeros(vs.speeds.size, bool))
+                self.light_sources[slot].data = dict(x=vs.speeds[flagged], aw=vs.a_w[flagged], dlc=vs.worst_dlc[flagged])
+                for metric, name in (("a_w", "seat a_w"), ("dlc", "worst DLC")):
+                    n_flag = int(np.count_nonzero(flags.get(metric, [])))
+                    if n_flag:
+                        modes = ", ".join(f"'{m}' ({f:.3g} Hz, ζ = {z:.2g})" for m, f, z in vs.light_modes)
+                        lines.append(f"- ⚠ **{slot}: {vr.variant}**, {name}: at {n_flag} of {vs.speeds.size} speeds (orange rings) "
+                                     f"at least 10 % of it comes from the lightly damped mode {modes}; there it hinges on that small damping.")
                 self.sweep_legend.items[0 if slot == "A" else 1].label = {"value": f"{slot}: {vr.variant} (spectral, linear)"}
                 top = max(top, float(np.nanmax(vs.a_w)))
                 lines.append(f"- **{slot}: {vr.variant}** (linear model): {limit_text(vs.limit, vs.speeds)}")
             self.sweep_aw.y_range.update(start=0.0, end=max(1.0, min(3.0, 1.1 * top)))
             self.threshold_span.location = self.state.comfort_threshold
             self.sweep_text.object = (
-                f"Speed sweep on {sweep_road_text(result.road, self.state.route_length_km)}, {SWEEP_SPEEDS.size} speeds "
+                f"Speed sweep on {sweep_road_text(result.road, self.state.route_length_km, result)}, {SWEEP_SPEEDS.size} speeds "
                 f"{SWEEP_SPEEDS[0]:g}-{SWEEP_SPEEDS[-1]:g} m/s, through the frequency domain. "
                 f"Acceptable = seat a_w below {self.state.comfort_threshold} m/s² and every tire on the ground"
                 " (random road: static − 3σ > 0). The spectral sweep needs a transfer function, so it always uses the "
@@ -258,7 +314,7 @@ class ComfortView(TabView):
         self._time_sweep_shown()
 
     def __panel__(self):
-        return pn.Column(self.controls, self.metrics, pn.GridBox(self.weighted, self.tires, ncols=2, sizing_mode="stretch_width"),
+        return pn.Column(self.controls, self.status, self.metrics, pn.GridBox(self.weighted, self.tires, ncols=2, sizing_mode="stretch_width"),
                          self.sweep_text, pn.Row(self.td_toggle, self.td_run), self.td_text,
                          pn.GridBox(self.sweep_aw, self.sweep_dlc, ncols=2, sizing_mode="stretch_width"),
                          sizing_mode="stretch_width")

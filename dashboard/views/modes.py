@@ -6,6 +6,8 @@ import pandas as pd
 import panel as pn
 import param
 
+from model.modal import LIGHT_DAMPING, UNDAMPED_ZETA
+
 from .base import TabView
 
 
@@ -22,8 +24,11 @@ def mode_rows(result) -> tuple[pd.DataFrame, list]:
             index = None
             if row["kind"] == "oscillatory":
                 index, osc = osc, osc + 1
+            zeta = row["damping_ratio"]
+            note = ("⚠ undamped: infinite random-road variance" if row["kind"] == "oscillatory" and zeta < UNDAMPED_ZETA
+                    else f"⚠ lightly damped (ζ < {LIGHT_DAMPING:g})" if row["lightly_damped"] else "")
             rows.append({"slot": slot, "variant": vr.label, "kind": row["kind"], "mode": row["label"],
-                         "f [Hz]": round(row["frequency_hz"], 3), "ζ": round(row["damping_ratio"], 3)})
+                         "f [Hz]": round(row["frequency_hz"], 3), "ζ": float(f"{zeta:.3g}"), "damping": note})
             indices.append(index)
     return pd.DataFrame(rows), indices
 
@@ -34,7 +39,7 @@ class ModesView(TabView):
     def __init__(self, **params):
         super().__init__(**params)
         self.mode_index: list = []
-        self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ"]),
+        self.table = pn.widgets.Tabulator(pd.DataFrame(columns=["slot", "variant", "kind", "mode", "f [Hz]", "ζ", "damping"]),
                                           selectable=1, disabled=True, show_index=False,
                                           sizing_mode="stretch_width", height=660, layout="fit_data_stretch")
         self.back = pn.widgets.Button(label="Back to the time response", color="default")
@@ -65,7 +70,10 @@ class ModesView(TabView):
             pn.pane.Markdown(
                 "Damped modes from the eigenvalues λ of A: f = |λ|/2π, ζ = −Re λ/|λ| (as MATLAB `damp`). "
                 "Click an oscillatory mode to animate it in the schematic above. A nonlinear side lists the modes of its "
-                "linear model (friction, stops and lift-off have no modes; see the Nonlinear tab for the equivalent walk mode)."
+                "linear model (friction, stops and lift-off have no modes; see the Nonlinear tab for the equivalent walk mode). "
+                f"⚠ marks a mode with ζ < {LIGHT_DAMPING:g}: on a random road its narrow resonance can carry most of a "
+                "variance, which then hinges on a damping rarely known well (the comfort tab flags such results); an "
+                "undamped one makes that variance infinite."
             ),
             self.back,
             self.table,
