@@ -173,5 +173,5 @@ def create_app(state: SessionState | None = None) -> pn.template.FastListTemplat
 
 
 if __name__.startswith("bokeh"):  # served by `panel serve`
-    pn.extension("tabulator", notifications=True, sizing_mode="stretch_width")
+    pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width")
     create_app().servable(title="Tandem ride")

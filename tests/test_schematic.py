@@ -242,6 +242,14 @@ def test_time_frames_follow_the_simulation(state):
     assert not fr.mode
 
 
+def interpolation_bound(road, fr) -> float:
+    """How far a straight line between profile points can be off the road: the largest midpoint deviation
+    of the road itself over the profile's cells (exact for a locally quadratic road), times 1.5, plus float32."""
+    x = fr.profile_x0 + fr.profile_dx * np.arange(fr.profile.size)
+    h, mid = road.height_at(x), road.height_at(x[:-1] + 0.5 * fr.profile_dx)
+    return 1.5 * float(np.max(np.abs(mid - 0.5 * (h[:-1] + h[1:])), initial=0.0)) + 1e-6
+
+
 def test_road_samples_and_payload(state):
     r = state.result
     assert isinstance(r.road, DistanceRoad)  # the default road is the bump
@@ -250,7 +258,7 @@ def test_road_samples_and_payload(state):
     assert set(axle_positions(r.parameters)) <= set(d.road_s)  # one sample under each axle
     k = int(np.argmax(fr.values[:, d.n_dof]))  # axle 1 on top of the bump
     road = fr.values[k, d.n_dof + 3 :]
-    assert road == pytest.approx(r.road.height_at(r.speed * fr.times[k] - d.road_s), abs=1e-6)
+    assert road == pytest.approx(r.road.height_at(r.speed * fr.times[k] - d.road_s), abs=interpolation_bound(r.road, fr))
     assert road.max() > 0.05
     # under each axle the drawn road is the input u_i
     x, y = d.points("road", fr.values[k].astype(float))
@@ -288,8 +296,9 @@ def test_drawn_road_under_each_axle_is_the_input(kind):
         assert under.size >= 1, f"no road vertex under axle {i + 1}"
         expected = np.interp(fr.times, r.t, r.u[:, i])
         assert np.ptp(expected) > 0.02, "the road must move under every axle for the check to mean anything"
+        tolerance = interpolation_bound(road, fr) if distance else 1e-6  # distance roads: read from the sent profile
         for j in under:
-            assert y[:, j] == pytest.approx(expected, abs=1e-6), f"{kind}: axle {i + 1}"
+            assert y[:, j] == pytest.approx(expected, abs=tolerance), f"{kind}: axle {i + 1}"
         # the tire's contact end sits on that road vertex
         contact = d.heights(fr.values[0].astype(float))[d.part(f"tire {i + 1}: k_t{i + 1}").index[0]]
         assert contact == pytest.approx(y[0, under[0]], abs=1e-6)
@@ -388,7 +397,9 @@ def test_view_pushes_frames_and_player(state):
     assert len(clicks) == 3  # back, play, on
     assert all(cb.args["slider"] is v.player and "sync: false" in cb.code for cb in clicks)
     f = v.frames_source.data["f"]
-    assert f.dtype == np.float32 and f.size == v.frames.n * v.drawing.n_cols
+    # per frame only the DOFs and u1..u3 travel; the road comes once, as a profile
+    assert f.dtype == np.float32 and f.size == v.frames.n * (v.drawing.n_dof + 3)
+    assert v.road_source.data["h"].size == v.frames.profile.size > 0
     assert v.meta_source.data["nframe"] == [v.frames.n] and v.meta_source.data["ncol"] == [v.drawing.n_cols]
     assert v.payload_bytes < 300_000
     # the pushed glyph heights are those of the current frame

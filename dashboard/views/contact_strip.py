@@ -2,26 +2,32 @@
 
 Nonlinear sides mark what their model did (contact == 0, F_bs != 0); linear
 sides mark where the linear tire would pull on the road (F_static + F_t ≤ 0),
-which is where that model leaves its range.  Created once; each result only
+which is where that model leaves its range.  Bars are in the side's colour (A blue,
+B red, each on a faint band of it); the kind of event is the fill: solid lift-off,
+cross-hatched bump stop, light hatched linear pull.  Created once; each result only
 replaces the three sources' data.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from bokeh.models import ColumnDataSource, FixedTicker, HoverTool, Legend, LegendItem, Range1d
+from bokeh.models import BoxAnnotation, CDSView, ColumnDataSource, FixedTicker, GroupFilter, HoverTool, LegendItem, Range1d, ResetTool
 from bokeh.plotting import figure
+
+from .style import SLOT_COLORS, add_png_export, outside_legend, set_label, side_name, slot_color
 
 #: Row of each (slot, axle), top to bottom: A axles 1-3, then B axles 1-3.
 ROWS = {(slot, axle): 5 - 3 * i - (axle - 1) for i, slot in enumerate(("A", "B")) for axle in (1, 2, 3)}
+#: kind -> (description, fill alpha, hatch pattern, which model can show it)
 KINDS = {
-    "liftoff": ("tire off the road", "#d62728", None),
-    "stop": ("stop in contact", "#ff7f0e", None),
-    "pulls": ("linear tire pulls (F_static + F_t ≤ 0)", "#9e9e9e", "/"),
+    "liftoff": ("tire off the road", 0.85, None, "nonlinear"),
+    "stop": ("stop in contact", 0.3, "x", "nonlinear"),
+    "pulls": ("linear tire pulls (F_static + F_t ≤ 0)", 0.2, "/", "linear"),
 }
 
 
 SHORT = {"liftoff": "lift-off", "stop": "bump-stop contact", "pulls": "linear tire pull"}
+TINY = {"liftoff": "lift-off", "stop": "stop", "pulls": "pull"}  # the title's counts
 
 
 def runs(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
@@ -34,7 +40,7 @@ def runs(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
 
 
 def _empty() -> dict:
-    return dict(y=np.zeros(0), left=np.zeros(0), right=np.zeros(0), what=[])
+    return dict(y=np.zeros(0), left=np.zeros(0), right=np.zeros(0), what=[], side=[])
 
 
 def side_intervals(vr) -> dict[str, list[tuple[int, float, float]]]:
@@ -58,28 +64,50 @@ def side_intervals(vr) -> dict[str, list[tuple[int, float, float]]]:
 
 
 class ContactStrip:
-    """The strip figure and its three sources (lift-off, bump stop, linear tire pulls)."""
+    """The strip figure and its three sources (lift-off, bump stop, linear tire pulls), drawn per side."""
 
     def __init__(self, x_range):
-        self.figure = figure(title="Tire contact and bump stops per axle (bars: when it happens)", height=200,
+        self.figure = figure(title="Tire contact and bump stops per axle (bars: when it happens)", height=240,
                              sizing_mode="stretch_width", x_axis_label="t [s]", x_range=x_range, y_range=Range1d(-0.6, 5.6),
-                             tools="pan,xwheel_zoom,box_zoom,reset,save", active_scroll="xwheel_zoom", toolbar_location="right")
-        self.figure.title.text_font_size = "11pt"
+                             tools="pan,xwheel_zoom,box_zoom", active_scroll="xwheel_zoom", toolbar_location="right")
+        add_png_export(self.figure)
+        self.figure.add_tools(ResetTool())
+        self.figure.toolbar.logo = None
+        self.figure.title.text_font_size = "10pt"
         self.figure.yaxis.ticker = FixedTicker(ticks=sorted(ROWS.values()))
         self.figure.ygrid.grid_line_alpha = 0.3
         self.figure.yaxis.major_label_overrides = {row: f"{slot} axle {axle}" for (slot, axle), row in ROWS.items()}
+        # a faint band of the side's colour behind its three rows
+        for slot, (bottom, top) in (("A", (2.5, 5.6)), ("B", (-0.6, 2.5))):
+            self.figure.add_layout(BoxAnnotation(bottom=bottom, top=top, fill_color=SLOT_COLORS[slot], fill_alpha=0.06,
+                                                 line_alpha=0, level="underlay"))
         self.sources = {kind: ColumnDataSource(_empty()) for kind in KINDS}
-        items = []
-        for kind, (label, colour, hatch) in KINDS.items():
-            r = self.figure.hbar(y="y", left="left", right="right", height=0.7, source=self.sources[kind], fill_color=colour,
-                                 line_color=colour, fill_alpha=0.8 if hatch is None else 0.35, hatch_pattern=hatch,
-                                 hatch_color="#555555", name=f"contact {kind}")
-            items.append(LegendItem(label=label, renderers=[r]))
-        self.figure.add_tools(HoverTool(tooltips=[("", "@what"), ("from", "@left{0.000} s"), ("to", "@right{0.000} s")]))
-        # below the bars, not over them: the strip is short and the bars are the point
-        self.figure.add_layout(Legend(items=items, orientation="horizontal", label_text_font_size="8pt", spacing=8,
-                                      padding=2, border_line_alpha=0), "below")
+        #: (slot, kind) -> LegendItem; the legend lists those a side's model can show
+        self.items: dict[tuple[str, str], LegendItem] = {}
+        # BokehJS draws a legend swatch only for a renderer with data: each item also names a proxy
+        # of one bar at NaN (never drawn), so a side's swatch shows before its first event
+        proxy_source = ColumnDataSource(dict(y=np.full(1, np.nan), left=np.full(1, np.nan), right=np.full(1, np.nan)))
+        for slot in ("A", "B"):
+            colour = slot_color(slot, 0, 1)
+            for kind, (label, alpha, hatch, _model) in KINDS.items():
+                style = dict(height=0.7, fill_color=colour, line_color=colour, fill_alpha=alpha, hatch_pattern=hatch,
+                             hatch_color=colour, hatch_alpha=0.9)
+                # one source per kind (both sides' intervals), one renderer per side through a filter
+                name = f"contact {kind}" if slot == "A" else f"contact {kind} B"
+                r = self.figure.hbar(y="y", left="left", right="right", source=self.sources[kind],
+                                     view=CDSView(filter=GroupFilter(column_name="side", group=slot)), name=name, **style)
+                proxy = self.figure.hbar(y="y", left="left", right="right", source=proxy_source, name=f"legend {kind} {slot}", **style)
+                self.items[(slot, kind)] = LegendItem(label=f"{slot}: {SHORT[kind]}", renderers=[proxy, r])
+        self.figure.add_tools(HoverTool(tooltips=[("", "@what"), ("from", "@left{0.000} s"), ("to", "@right{0.000} s")],
+                                        renderers=[item.renderers[1] for item in self.items.values()]))
+        # below the bars, not over them (the strip is short and the bars are the point): one row per side
+        self.legends = {slot: outside_legend(self.figure, self._legend_items(slot, False), ncols=2, place="below")
+                        for slot in ("A", "B")}
         self.summary = ""
+
+    def _legend_items(self, slot: str, nonlinear: bool) -> list[LegendItem]:
+        """A side's items of the kinds its model can show (the nonlinear lift-off and stops, or the linear pull)."""
+        return [self.items[(slot, kind)] for kind, spec in KINDS.items() if spec[3] == ("nonlinear" if nonlinear else "linear")]
 
     def update(self, result) -> None:
         """Fill the sources from a result (only those whose intervals changed)."""
@@ -94,7 +122,9 @@ class ContactStrip:
                     d["left"] = np.append(d["left"], a)
                     d["right"] = np.append(d["right"], b)
                     d["what"].append(f"{slot} ({vr.label}), axle {axle}: {KINDS[kind][0]}")
-            counts.append(f"{slot}: " + ", ".join(f"{len(v)} {SHORT[k]}" for k, v in found.items() if v) if any(found.values())
+                    d["side"].append(slot)
+                set_label(self.items[(slot, kind)], f"{side_name(slot, vr)}: {SHORT[kind]}")
+            counts.append(f"{slot}: " + ", ".join(f"{len(v)} {TINY[k]}" for k, v in found.items() if v) if any(found.values())
                           else f"{slot}: none")
         for kind, src in self.sources.items():
             old = src.data
@@ -102,6 +132,10 @@ class ContactStrip:
             if list(old["what"]) != data[kind]["what"] or not (np.array_equal(old["left"], data[kind]["left"])
                                                                and np.array_equal(old["right"], data[kind]["right"])):
                 src.data = data[kind]
+        for slot, vr in (("A", result.a), ("B", result.b)):
+            items = self._legend_items(slot, vr.nonlinear)
+            if list(self.legends[slot].items) != items:
+                self.legends[slot].items = items
         self.summary = "; ".join(counts)
         # in the title, not a caption: a canvas redraw, no page reflow
         self.figure.title.text = f"Contact and stops · {self.summary}"

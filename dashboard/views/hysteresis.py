@@ -14,17 +14,20 @@ import html
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, Legend, LegendItem
+from bokeh.models import ColumnDataSource, LegendItem
 
 from model.linearization import friction_dampers
 
 from ..state import RMS_OUTPUTS
 from .base import TabView
-from .style import make_figure
+from .style import DASH, SLOT_COLORS, make_figure, outside_legend, set_label, side_name, slot_color
 
 #: Most points per hysteresis curve (x-y loops cannot be min/max decimated in time).
 MAX_POINTS = 2500
-LEAF = {2: "#8c564b", 3: "#9467bd"}
+#: Rear axles with a friction leaf spring, and the shade of the side's colour each is drawn in (dark, light).
+LEAF = {2: 0, 3: 1}
+#: The friction part of a force is dotted; the total takes the side's dash (A solid, B dashed).
+FRICTION_DASH = "dotted"
 
 
 def _stride(y: np.ndarray) -> np.ndarray:
@@ -73,31 +76,40 @@ class HysteresisView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.leaf = make_figure("Rear leaf springs: force against extension", "F [N] (+ resists extension)",
-                                x_label="extension δ [mm] (+ = rebound)", height=320)
-        self.pivot = make_figure("Beam pivot: torque against rotation relative to its pin", "T [N·m]",
-                                 x_label="relative rotation [mrad]", height=320)
+        self.leaf = make_figure("Rear leaf springs: force vs extension", "F [N] (total k·δ + c·δ̇ + G)",
+                                x_label="extension δ [mm] (+ = rebound)", height=380)
+        self.pivot = make_figure("Beam pivot: torque vs rotation on its pin", "T [N·m]",
+                                 x_label="relative rotation [mrad]", height=380)
         self.sources: dict[str, ColumnDataSource] = {}
+        #: (LegendItem, renderer, what, part, shade) per line: recoloured and renamed for the side shown
+        self.lines: list[tuple[LegendItem, object, str, str, int]] = []
+        self._styles: dict[str, tuple[str, str]] = {}  # renderer id -> (colour, dash) last applied
         items = []
-        for axle, colour in LEAF.items():
-            for part, dash, width in (("total", "solid", 1.8), ("friction", "dashed", 1.4)):
+        for axle, shade in LEAF.items():
+            for part, width in (("total", 1.8), ("friction", 1.5)):
                 src = ColumnDataSource(_empty())
                 self.sources[f"leaf{axle} {part}"] = src
-                r = self.leaf.line("x", "y", source=src, color=colour, line_dash=dash, line_width=width, name=f"leaf {axle} {part}")
-                what = "k·δ + c·δ̇ + G" if part == "total" else "friction G"
-                items.append(LegendItem(label=f"axle {axle}: {what}", renderers=[r]))
-        self.leaf.add_layout(Legend(items=items, location="top_left", label_text_font_size="8pt", spacing=0, padding=2))
+                r = self.leaf.line("x", "y", source=src, color=slot_color("B", shade, 2), line_width=width,
+                                   name=f"leaf {axle} {part}")
+                what = f"leaf {axle} total" if part == "total" else f"leaf {axle} friction G_f{axle}"
+                items.append(LegendItem(label=what, renderers=[r]))
+                self.lines.append((items[-1], r, what, part, shade))
+        outside_legend(self.leaf, items, ncols=1)  # one line each: a side's name is long
         items = []
-        for part, colour, dash in (("total", "#17becf", "solid"), ("friction", "#555555", "dashed")):
+        for part in ("total", "friction"):
             src = ColumnDataSource(_empty())
             self.sources[f"pivot {part}"] = src
-            r = self.pivot.line("x", "y", source=src, color=colour, line_dash=dash, line_width=1.8, name=f"pivot {part}")
-            items.append(LegendItem(label="T_piv + c_piv·ω" if part == "total" else "friction T_piv", renderers=[r]))
-        self.pivot.add_layout(Legend(items=items, location="top_left", label_text_font_size="8pt", spacing=0, padding=2))
+            r = self.pivot.line("x", "y", source=src, color=SLOT_COLORS["B"], line_width=1.8, name=f"pivot {part}")
+            what = "pivot T_piv + c_piv·ω" if part == "total" else "pivot friction T_piv"
+            items.append(LegendItem(label=what, renderers=[r]))
+            self.lines.append((items[-1], r, what, part, 0))
+        outside_legend(self.pivot, items, ncols=1)
         self.caption = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.linearization = pn.pane.HTML("", sizing_mode="stretch_width")
-        self.side_toggle = pn.widgets.RadioButtonGroup.from_param(self.param.side, width=300)
-        self.method = pn.widgets.RadioButtonGroup.from_param(self.state.param.linearization_method, width=330)
+        self.side_toggle = pn.widgets.RadioButtonGroup.from_param(self.param.side, width=300, button_type="primary",
+                                                                  button_style="outline")
+        self.method = pn.widgets.RadioButtonGroup.from_param(self.state.param.linearization_method, width=330,
+                                                             button_type="primary", button_style="outline")
         self.explain = pn.pane.Markdown(
             "Neither side uses the nonlinear model, so there is no friction to show. Pick **nonlinear** beside a variant "
             "in the sidebar, or switch side B here: leaf-spring and pivot friction (Dahl/Fancher), bump stops and tire "
@@ -135,6 +147,7 @@ class HysteresisView(TabView):
             return
         self.side_toggle.options = {f"A ({result.a.label})": "A", f"B ({result.b.label})": "B"}
         with pn.io.hold():
+            self._restyle(slot, vr)
             leaves = leaf_curves(vr)
             for axle in LEAF:
                 delta, total, friction = leaves.get(axle, (np.zeros(0),) * 3)
@@ -146,7 +159,7 @@ class HysteresisView(TabView):
             x = _stride(1e3 * angle)
             self.sources["pivot total"].data = dict(x=x, y=_stride(total))
             self.sources["pivot friction"].data = dict(x=x, y=_stride(friction))
-            self.pivot.title.text = ("Beam pivot: torque against rotation relative to its pin" if pivot is not None
+            self.pivot.title.text = ("Beam pivot: torque vs rotation on its pin" if pivot is not None
                                      else f"Beam pivot: {vr.variant} has no walking beam")
             sim = vr.simulation
             energy = {k: float(sim[k][-1]) for k in ("E_f2", "E_f3", "E_piv") if k in sim.units}
@@ -158,6 +171,20 @@ class HysteresisView(TabView):
                 + f" (total {sum(energy.values()):.4g} J). The loop's area is the energy one cycle dissipates."
             )
             self.linearization.object = self._linearization_html(vr)
+
+    def _restyle(self, slot: str, vr) -> None:
+        """Colour the lines in the shown side's colours (A blues, B reds) and name the side in the legends.
+
+        Leaf springs: axle 2 the side's dark shade, axle 3 its light one; pivot: the side's colour
+        (total) and dark shade (friction).  Totals take the side's dash, friction parts are dotted.
+        """
+        for item, r, what, part, shade in self.lines:
+            colour = slot_color(slot, shade, 2) if what.startswith("leaf") else (SLOT_COLORS[slot] if part == "total" else slot_color(slot, 0, 2))
+            style = (colour, DASH[slot] if part == "total" else FRICTION_DASH)
+            if self._styles.get(r.id) != style:
+                r.glyph.update(line_color=style[0], line_dash=style[1])
+                self._styles[r.id] = style
+            set_label(item, f"{side_name(slot, vr)}: {what}")
 
     def _linearization_html(self, vr) -> str:
         try:

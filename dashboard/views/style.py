@@ -1,19 +1,32 @@
-"""Shared look of every plot: figures, line styles (solid = variant A, dashed = variant B), trace decimation."""
+"""Shared look of every plot: figures, side colours and dashes, legends outside the data, 2× PNG export, decimation.
+
+Side A is blue and solid, side B red and dashed, in every plot; a plot with several
+outputs per side draws them in shades of the side's colour (:func:`slot_color`).
+Legends sit outside the plot area (above it, in rows of A/B pairs) and name the side's
+variant ("A 8dof: z_ch"); views rename their items from each result with :func:`set_label`.
+"""
 
 from __future__ import annotations
 
+import base64
+
 import numpy as np
-from bokeh.models import ColumnDataSource, HoverTool
+from bokeh.models import ColumnDataSource, CustomAction, CustomJS, HoverTool, Legend, ResetTool
 from bokeh.plotting import figure
 
-from .palette import BODY_COLORS, PART_COLORS, SLOT_COLORS  # noqa: F401  (re-exported for the views)
+from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
 
 DASH = {"A": "solid", "B": "dashed"}
 WIDTH = {"A": 2.0, "B": 2.4}
+#: Resolution factor of the toolbar's PNG export, whatever the screen's devicePixelRatio.
+PNG_SCALE = 2
 
 
 def color_of(output: str) -> str:
-    """Colour of an output by the body it belongs to (z_w2 → wheel 2, a_z_s → seat...)."""
+    """Colour of an output by the body it belongs to (z_w2 → wheel 2, a_z_s → seat...).
+
+    Kept for views that colour by body; the comparison plots colour by side (:func:`slot_color`).
+    """
     name = output.split("_", 1)[1] if output.startswith(("v_", "a_")) else output
     for key in ("w1", "w2", "w3"):
         if key in name:
@@ -31,21 +44,121 @@ def color_of(output: str) -> str:
     return BODY_COLORS["b"]
 
 
+def side_name(slot: str, vr) -> str:
+    """How a legend names a side: its slot and the side's label, e.g. "B 9dof nonlinear"."""
+    return f"{slot} {vr.label}" if vr is not None else slot
+
+
+def set_label(item, text: str) -> None:
+    """Rename a LegendItem (sent to the browser only when the text changed)."""
+    try:
+        same = item.label["value"] == text  # a bokeh Value (or dict) {"value": text}
+    except (KeyError, TypeError):
+        same = False
+    if not same:
+        item.label = {"value": text}
+
+
+def outside_legend(fig, items, ncols: int = 2, place: str = "above", **kwargs) -> Legend:
+    """A clickable (hide) legend in a side panel of ``fig``: never over the data.
+
+    Above the plot, horizontal, ``ncols`` items a row: with items in A/B pairs and
+    ``ncols=2`` each row is one output, A beside B.
+    """
+    style = dict(orientation="horizontal", ncols=ncols, click_policy="hide", location="bottom_left" if place == "above" else "top_left",
+                 label_text_font_size="8pt", glyph_width=22, glyph_height=12, label_standoff=4, spacing=8,
+                 padding=0, margin=1, border_line_alpha=0, background_fill_alpha=0,
+                 inactive_fill_color="#ffffff", inactive_fill_alpha=0.7)
+    style.update(kwargs)
+    legend = Legend(items=list(items), **style)
+    fig.add_layout(legend, place)
+    return legend
+
+
+# -- PNG export at 2× ----------------------------------------------------------------------------------
+#: BokehJS exports a plot with ``PlotView.export("png")``: a new CanvasLayer whose pixel ratio is
+#: ``window.devicePixelRatio`` when it is built, into which the plot repaints itself (vector, at that
+#: ratio).  The action below sets devicePixelRatio to the scale for the duration of that synchronous
+#: call, so the plot is re-rendered at 2×, not upscaled.  The legend is DOM-based in Bokeh 3.9: its
+#: glyph swatches are small canvases that the export copies as they are, so they are repainted at the
+#: scale first and back at the screen's ratio after.
+_PNG_JS = """
+// a CustomJS function body (no ES module: nothing is imported from a blob URL); args: figure, scale
+const view = cb_context.index.find_one(figure)
+if (view == null) {
+  console.warn("PNG export: no view of", figure)
+  return
+}
+const legends = [...view.renderer_views.values()].filter((v) => typeof v._paint_glyphs === "function")
+const own = Object.getOwnPropertyDescriptor(window, "devicePixelRatio")
+let layer
+try {
+  Object.defineProperty(window, "devicePixelRatio", {value: scale, configurable: true, writable: true})
+  for (const legend of legends) legend._paint_glyphs()
+  layer = view.export("png", true)
+} finally {
+  if (own !== undefined) Object.defineProperty(window, "devicePixelRatio", own)
+  else delete window.devicePixelRatio
+  for (const legend of legends) legend._paint_glyphs()
+}
+const title = (figure.title != null && figure.title.text) ? figure.title.text : "plot"
+const stem = title.normalize("NFKD").replace(/[^A-Za-z0-9_]+/g, "-").replace(/^-+|-+$/g, "").slice(0, 60) || "plot"
+layer.to_blob().then((blob) => {
+  const url = URL.createObjectURL(blob)
+  const link = document.createElement("a")
+  link.href = url
+  link.download = `tandem-ride-${stem}@${scale}x.png`
+  document.body.appendChild(link)
+  link.click()
+  link.remove()
+  setTimeout(() => URL.revokeObjectURL(url), 30000)
+})
+"""
+_ICON_SVG = (
+    "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 24 24'>"
+    "<path d='M12 2v9M8 7.5l4 4 4-4M4 14v2h16v-2' fill='none' stroke='#555' stroke-width='2' "
+    "stroke-linecap='round' stroke-linejoin='round'/>"
+    "<text x='12' y='23.5' text-anchor='middle' font-family='Arial,Helvetica,sans-serif' font-weight='bold' "
+    "font-size='8.5' fill='#555'>2×</text></svg>"
+)
+PNG_ICON = "data:image/svg+xml;base64," + base64.b64encode(_ICON_SVG.encode()).decode()
+PNG_DESCRIPTION = "Save PNG (2×)"
+
+
+def add_png_export(fig, scale: int = PNG_SCALE) -> CustomAction:
+    """Add a toolbar action to ``fig`` that downloads it as a PNG re-rendered at ``scale`` × its CSS size.
+
+    Independent of the screen's devicePixelRatio (1 on a projector): a 900×300 px plot
+    gives an 1800×600 PNG.  Returns the action (idempotent: a second call returns the first).
+    """
+    for tool in fig.tools:
+        if isinstance(tool, CustomAction) and tool.description == PNG_DESCRIPTION:
+            return tool
+    action = CustomAction(icon=PNG_ICON, description=PNG_DESCRIPTION, name="png2x",
+                          callback=CustomJS(args=dict(figure=fig, scale=scale), code=_PNG_JS, module=False))
+    fig.add_tools(action)
+    return action
+
+
 def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, height: int = 230, **kwargs):
-    """A figure with the project's defaults and a hover readout."""
+    """A figure with the project's defaults, a hover readout and the 2× PNG export."""
     fig = figure(
         title=title,
         height=height,
         sizing_mode="stretch_width",
         x_axis_label=x_label,
         y_axis_label=y_label,
-        tools="pan,xwheel_zoom,box_zoom,reset,save",
+        tools="pan,xwheel_zoom,box_zoom",
         active_scroll="xwheel_zoom",
         toolbar_location="right",
         **({"x_range": x_range} if x_range is not None else {}),
         **kwargs,
     )
-    fig.add_tools(HoverTool(tooltips=[("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")], mode="mouse"))
+    # the PNG action right after the gestures (before reset), and no logo: on short plots the
+    # toolbar overflows into its "⋯" menu from the end
+    add_png_export(fig)
+    fig.add_tools(ResetTool(), HoverTool(tooltips=[("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")], mode="mouse"))
+    fig.toolbar.logo = None
     fig.title.text_font_size = "11pt"
     return fig
 
@@ -78,10 +191,13 @@ def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tupl
 
 
 def _same(a, b) -> bool:
-    try:
-        return bool(np.array_equal(np.asarray(a, dtype=object), np.asarray(b, dtype=object)))
-    except (TypeError, ValueError):  # ragged lists of lists
-        return list(a) == list(b)
+    """Equal columns: arrays by value, lists (of arrays, e.g. a multi_line's ys) element by element."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.dtype == b.dtype and np.array_equal(a, b)
+    if len(a) != len(b):
+        return False
+    return all(_same(x, y) if isinstance(x, (np.ndarray, list)) or isinstance(y, (np.ndarray, list)) else x == y
+               for x, y in zip(a, b))
 
 
 def set_changed(source, data: dict) -> None:

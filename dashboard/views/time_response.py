@@ -1,15 +1,16 @@
-"""Time traces: chassis, cabin, seat, wheels, beam and road, variant A solid vs B dashed."""
+"""Time traces: chassis, cabin, seat, wheels, beam and road; side A blue solid vs B red dashed."""
 
 from __future__ import annotations
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
+from bokeh.models import ColumnDataSource, LegendItem, Range1d
 
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import DASH, SLOT_COLORS, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
+from .style import (DASH, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
+                    slot_color)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -30,32 +31,38 @@ def y_label(output: str, prefix: str) -> str:
 
 
 class TimeResponseView(TabView):
-    """Linked time plots of both variants; data sources are created once and updated."""
+    """Linked time plots of both sides; data sources and legends are created once and updated."""
 
     def __init__(self, **params):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
         self.figures = []
+        self.legends = []
+        #: (LegendItem, slot, DOF output) of every side's line: renamed from each result
+        self.items: list[tuple[LegendItem, str, str]] = []
         for title, outputs in PLOTS:
-            fig = make_figure(title, outputs[0], x_range=self.x_range, height=210)
+            fig = make_figure(title, outputs[0], x_range=self.x_range, height=240 if len(outputs) == 1 else 300)
             items = []
-            for out in outputs:
-                for slot in ("A", "B"):
+            for index, out in enumerate(outputs):
+                for slot in ("A", "B"):  # A/B pairs: one legend row per output
                     src = empty_trace()
                     self.sources[(slot, out)] = src
-                    r = fig.line("x", "y", source=src, color=color_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
-                    items.append((slot, out, r))
-            fig.add_layout(Legend(items=[LegendItem(label=f"{s}: {o}", renderers=[r]) for s, o, r in items], location="top_right",
-                                  click_policy="hide", label_text_font_size="8pt", spacing=0, padding=2, background_fill_alpha=0.6))
+                    r = fig.line("x", "y", source=src, color=slot_color(slot, index, len(outputs)), line_dash=DASH[slot],
+                                 line_width=WIDTH[slot], name=f"{slot} {out}")
+                    item = LegendItem(label=f"{slot}: {out}", renderers=[r])
+                    items.append(item)
+                    self.items.append((item, slot, out))
+            self.legends.append(outside_legend(fig, items, ncols=2))
             self.figures.append(fig)
-        road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, height=210)
+        road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, height=240)
         items = []
-        for i, colour in enumerate(("#444444", "#8c564b", "#9467bd"), start=1):
+        for i, colour in enumerate(ROAD_COLORS, start=1):
             src = empty_trace()
             self.sources[("road", f"u{i}")] = src
-            items.append(LegendItem(label=f"u{i}", renderers=[road.line("x", "y", source=src, color=colour, line_width=2, name=f"u{i}")]))
-        road.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
+            items.append(LegendItem(label=f"u{i}: axle {i}",
+                                    renderers=[road.line("x", "y", source=src, color=colour, line_width=2, name=f"u{i}")]))
+        self.legends.append(outside_legend(road, items, ncols=3))
         self.figures.append(road)
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
@@ -79,13 +86,17 @@ class TimeResponseView(TabView):
                         x = y = np.zeros(0, np.float32)
                     else:
                         x, y = decimate_minmax(result.t, vr.simulation[prefix + out])
-                src.data = dict(x=x, y=y)
+                set_changed(src, dict(x=x, y=y))  # an unchanged trace (the side a slider does not touch) stays put
+            for item, slot, out in self.items:
+                vr = slots[slot]
+                missing = "" if out in vr.model.dofs else f" (none in {vr.variant})"
+                set_label(item, f"{side_name(slot, vr)}: {prefix}{out}{missing}")
             for fig, (title, outputs) in zip(self.figures, PLOTS):
                 fig.yaxis.axis_label = y_label(outputs[0], prefix)
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
             self.caption.object = (
-                f"**A = {result.a.label}** (solid) vs **B = {result.b.label}** (dashed) · {result.road_label} · "
+                f"**A = {result.a.label}** (blue, solid) vs **B = {result.b.label}** (red, dashed) · {result.road_label} · "
                 f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept)"
             )
 

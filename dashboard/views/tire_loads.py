@@ -1,12 +1,13 @@
-"""Dynamic tire force per axle for both variants: the tandem's load equalization."""
+"""Dynamic tire force per axle for both sides (A blue solid, B red dashed): the tandem's load equalization."""
 
 from __future__ import annotations
 
 import panel as pn
-from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d
+from bokeh.models import ColumnDataSource, LegendItem, Range1d
 
 from .base import TabView
-from .style import DASH, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label,
+                    side_name)
 
 
 class TireLoadsView(TabView):
@@ -17,30 +18,31 @@ class TireLoadsView(TabView):
         self.x_range = Range1d(0, self.state.duration)
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
         self.figures = []
+        #: (LegendItem, slot, what) of every line: renamed from each result
+        self.items: list[tuple[LegendItem, str, str]] = []
         for axle in (1, 2, 3):
             out = f"F_t{axle}"
-            fig = make_figure(f"Dynamic tire force, axle {axle} ({out}, + = more compression)", "F [N]", x_range=self.x_range, height=200)
-            items = []
-            for slot in ("A", "B"):
-                src = empty_trace()
-                self.sources[(slot, out)] = src
-                r = fig.line("x", "y", source=src, color=color_of(out), line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
-                items.append(LegendItem(label=slot, renderers=[r]))
-            fig.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
-            self.figures.append(fig)
+            fig = make_figure(f"Axle {axle} dynamic tire force {out} (+ = compression)", "F [N]", x_range=self.x_range, height=240)
+            self._add_lines(fig, out, out)
         # the rear-axle difference shows the equalization directly
-        diff = make_figure("Rear load sharing F_t2 − F_t3 (0 = perfectly equal)", "ΔF [N]", x_range=self.x_range, height=200)
-        items = []
-        for slot in ("A", "B"):
-            src = empty_trace()
-            self.sources[(slot, "dF23")] = src
-            r = diff.line("x", "y", source=src, color="#d62728", line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} F_t2 - F_t3")
-            items.append(LegendItem(label=slot, renderers=[r]))
-        diff.add_layout(Legend(items=items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
-        self.figures.append(diff)
+        diff = make_figure("Rear load sharing F_t2 − F_t3 (0 = equal)", "ΔF [N]", x_range=self.x_range, height=240)
+        self._add_lines(diff, "dF23", "F_t2 − F_t3")
         self.table = pn.pane.HTML("", sizing_mode="stretch_width")
         self.state.param.watch(self.schedule, ["result"])
         self.schedule()
+
+    def _add_lines(self, fig, key: str, what: str) -> None:
+        items = []
+        for slot in ("A", "B"):
+            src = empty_trace()
+            self.sources[(slot, key)] = src
+            name = f"{slot} F_t2 - F_t3" if key == "dF23" else f"{slot} {key}"
+            r = fig.line("x", "y", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=WIDTH[slot], name=name)
+            item = LegendItem(label=f"{slot}: {what}", renderers=[r])
+            items.append(item)
+            self.items.append((item, slot, what))
+        outside_legend(fig, items, ncols=2)
+        self.figures.append(fig)
 
     def _update(self, *_):
         result = self.state.result
@@ -53,14 +55,16 @@ class TireLoadsView(TabView):
                 sim = slots[slot].simulation
                 y = sim["F_t2"] - sim["F_t3"] if out == "dF23" else sim[out]
                 x, y = decimate_minmax(result.t, y)
-                src.data = dict(x=x, y=y)
+                set_changed(src, dict(x=x, y=y))
+            for item, slot, what in self.items:
+                set_label(item, f"{side_name(slot, slots[slot])}: {what}")
             reports = self.state.tire_loads()
             for slot, vr in slots.items():
                 rep = reports[vr.label]
                 cells = [f"<td>{rep.static[i] / 1e3:.1f}</td><td>{rep.dynamic_rms[i] / 1e3:.2f}</td>"
                          f"<td>{rep.dynamic_min[i] / 1e3:.2f} / {rep.dynamic_max[i] / 1e3:.2f}</td>" for i in range(3)]
                 d23 = rep.imbalance_dynamic_rms * 0.5 * (rep.static[1] + rep.static[2])
-                rows.append(f"<tr><th>{slot}: {vr.label}</th>{''.join(cells)}<td>{d23 / 1e3:.2f}</td></tr>")
+                rows.append(f"<tr><th style='color:{SLOT_COLORS[slot]}'>{slot}: {vr.label}</th>{''.join(cells)}<td>{d23 / 1e3:.2f}</td></tr>")
             head = "".join(f"<th>static {a} [kN]</th><th>r.m.s. dyn. {a} [kN]</th><th>min / max dyn. {a} [kN]</th>" for a in (1, 2, 3))
             self.table.object = (
                 "<table class='loads'><tr><th></th>" + head + "<th>r.m.s. F_t2 − F_t3 [kN]</th></tr>" + "".join(rows) + "</table>"

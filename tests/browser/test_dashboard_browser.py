@@ -312,14 +312,19 @@ def test_slider_changes_plots(page: Page, server):
     assert_clean_log(server)
 
 
-def test_play_animates_schematic(shared, server):
-    page, watch = shared
+def test_play_animates_schematic(page: Page, server):
+    """Play runs in the browser: the drawing and time move, the server hears nothing while it plays."""
+    watch = PageWatch(page)
+    sent: list[float] = []  # every websocket frame the page sends to the server
+    page.on("websocket", lambda ws: ws.on("framesent", lambda payload: sent.append(time.perf_counter())))
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
     first = page.evaluate(SCHEMATIC_JS)
     assert first is not None, "schematic sources or time label not found in the Bokeh document"
     assert re.fullmatch(r"t = \d+\.\d\d s", first["label"]), first["label"]
-    player = page.locator(".bk-panel-models-widgets-Player")
-    expect(player).to_have_count(1)
-    player.locator("button.play").click()
+    page.get_by_role("button", name="▶ Play", exact=True).click()
+    page.wait_for_timeout(500)  # the click itself is one message
+    silent_from = len(sent)
     page.wait_for_timeout(1000)
     one = page.evaluate(SCHEMATIC_JS)
     # a second read while still playing: poll (up to 3 s) until the drawing has moved on from the first read
@@ -327,16 +332,25 @@ def test_play_animates_schematic(shared, server):
     while time.time() < deadline and (two["ys"] == one["ys"] or two["label"] == one["label"]):
         page.wait_for_timeout(100)
         two = page.evaluate(SCHEMATIC_JS)
-    player.locator("button.pause").click()
+    while_playing = len(sent) - silent_from
+    page.get_by_role("button", name="⏸ Pause", exact=True).click()
     assert one["label"] != first["label"], f"time label did not move: {one['label']}"
     assert two["label"] != one["label"], f"time label stopped while playing: {one['label']} -> {two['label']}"
     assert two["ys"] != one["ys"], "schematic y coordinates did not change while playing"
     assert re.fullmatch(r"t = \d+\.\d\d s", two["label"]), two["label"]
-    # paused: the frame stays put
+    assert while_playing == 0, f"the page sent {while_playing} messages to the server while the animation played"
+    # paused: the frame stays put; the step buttons move one frame
     page.wait_for_timeout(200)
     paused = page.evaluate(SCHEMATIC_JS)
     page.wait_for_timeout(400)
     assert page.evaluate(SCHEMATIC_JS) == paused, "the schematic kept moving after pause"
+    page.get_by_role("button", name="▶|", exact=True).click()
+    page.wait_for_timeout(200)
+    stepped = page.evaluate(SCHEMATIC_JS)
+    assert stepped["label"] != paused["label"] and stepped["ys"] != paused["ys"]
+    page.get_by_role("button", name="◀", exact=True).click()
+    page.wait_for_timeout(200)
+    assert page.evaluate(SCHEMATIC_JS)["label"] == paused["label"]
     watch.check()
     assert_clean_log(server)
 
@@ -429,7 +443,9 @@ def test_rejected_input_shows_message_and_keeps_plots(shared, server):
     select.select_option("10dof")  # m_Ls = 0 kg by default: the model rejects 10dof
     expect(alert).to_be_visible()
     expect(alert).to_contain_text("m_Ls")
-    expect(alert).to_contain_text("Input rejected")
+    expect(alert).to_contain_text("Not applied")
+    # and where the user is looking, whatever the scroll position: a notification
+    expect(page.locator(".notyf__toast").filter(has_text="m_Ls")).to_be_visible()
     wait_server_idle(page)
     assert checksum(page, "B z_ch") == b0, "the plots did not keep the last valid result"
 

@@ -3,11 +3,13 @@
 // Bound (CustomJS args) by SchematicView:
 //   player  the frame slider model (value: frame index k), run in the browser by the play buttons
 //   slider  the magnification slider model (value)
-//   frames  {f: n_frames * n_cols frame vectors, row-major, float32}
+//   frames  {f: n_frames * nsent columns of the frame vectors (DOFs, u1..u3), row-major, float32}
+//   road    {h: the road profile, heights at x0 + i*dx (meta), float32}
+//   road_s  {s: the drawing's road sample positions, axle: the axle (0-2) a sample lies under, or -1}
 //   flags   {g: n_frames * nflag flags, row-major (frames.FLAG_COLUMNS: contact1..3, pull1..3, stop1..3)}
 //   geom    {y0: base height of every vertex}
 //   jac     {v, c, w: the nonzero entries J[v, c] = w of the kinematic rows}
-//   meta    {ncol, nframe, nflag, t0, dt, mode: one value each;
+//   meta    {ncol, nsent, nframe, nflag, t0, dt, mode, x0, dx, v (speed): one value each;
 //            flight, pull, comp, reb: the state colours (geometry.STATE_COLORS)}
 //   label   the Label showing the time or phase
 //   multi   the glyph sources with lists of vertices (patches, multi_line): {vi, ys}
@@ -18,17 +20,34 @@
 // (1 wheel outline, 2 tire, 3 bump stop) of axle ax follows that axle's flags.
 
 const m = meta.data;
-const nf = m.nframe[0] | 0, nc = m.ncol[0] | 0;
+const nf = m.nframe[0] | 0, nc = m.ncol[0] | 0, ns = m.nsent ? (m.nsent[0] | 0) : nc;
 const fr = frames.data.f;
-if (nf < 1 || nc < 1 || fr.length < nf * nc) { return; }
+if (nf < 1 || nc < 1 || ns > nc || fr.length < nf * ns) { return; }
 const k = Math.max(0, Math.min(nf - 1, Math.round(player.value)));
 const mag = slider.value;
+
+// frame vector k: the sent columns (DOFs, u1..u3), then the road samples: u_i under axle i, elsewhere read
+// from the profile at x = v*t - s (linear interpolation, as frames.profile_heights)
+const f = new Float64Array(nc);
+for (let c = 0; c < ns; c++) { f[c] = fr[k * ns + c]; }
+const h = road.data.h, rs = road_s.data.s, ra = road_s.data.axle, np = h ? h.length : 0, nd = ns - 3;
+if (ns < nc && np > 0 && rs.length >= nc - ns) {
+  const x1 = m.v[0] * (m.t0[0] + k * m.dt[0]), x0 = m.x0[0], dx = m.dx[0];
+  for (let j = 0; j < nc - ns; j++) {
+    if (ra && ra[j] >= 0) { f[ns + j] = f[nd + ra[j]]; continue; }  // under an axle: its input u_i
+    const u = (x1 - rs[j] - x0) / dx;
+    if (u <= 0) { f[ns + j] = h[0]; continue; }
+    if (u >= np - 1) { f[ns + j] = h[np - 1]; continue; }
+    const i = Math.floor(u), w = u - i;
+    f[ns + j] = h[i] + w * (h[i + 1] - h[i]);
+  }
+}
 
 const y0 = geom.data.y0;
 const y = new Float64Array(y0.length);
 for (let i = 0; i < y0.length; i++) { y[i] = y0[i]; }
-const jv = jac.data.v, jc = jac.data.c, jw = jac.data.w, base = k * nc;
-for (let i = 0; i < jv.length; i++) { y[jv[i]] += mag * jw[i] * fr[base + jc[i]]; }
+const jv = jac.data.v, jc = jac.data.c, jw = jac.data.w;
+for (let i = 0; i < jv.length; i++) { y[jv[i]] += mag * jw[i] * f[jc[i]]; }
 
 // the flags of frame k restyle the wheels, tires and stops (from the simulation, not the drawing);
 // the height loops below emit the change

@@ -6,11 +6,12 @@ frames are one cycle of a mode shape on a flat road.
 
 The road under the truck.  When the result was driven on a road defined in
 distance (:class:`model.road.DistanceRoad`), the road samples of a frame at
-time t are ``model.road.heights_behind(road, t, v, s)`` for the drawing's
-sample positions s: model.road's one rule (axle 1 at x = v·t), the same
-function that gives the axle inputs, so the drawn road is the road the model
-was driven with.  Any other road (a time history) is drawn as straight
-segments through u1..u3.
+time t are the road at x = v·t − s for the drawing's sample positions s
+(model.road's one rule, axle 1 at x = v·t, as ``heights_behind``), read from
+one profile of the road (:func:`road_profile`, 2 cm spacing) by linear
+interpolation.  The profile travels to the browser once and the browser reads
+it per frame the same way, so a frame carries only the DOFs and u1..u3.  Any
+other road (a time history) is drawn as straight segments through u1..u3.
 
 Flags.  Every frame also carries :data:`FLAG_COLUMNS`, the state of each
 axle at the frame time (the simulation sample nearest to it): ``contact_i``
@@ -32,7 +33,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -40,7 +41,7 @@ from model.loads import static_axle_loads
 from model.parameters import PARAMETER_SPECS
 from model.variants import VARIANTS
 from model.nonlinear import NonlinearResult
-from model.road import DistanceRoad, heights_behind
+from model.road import DistanceRoad
 
 from ..palette import PART_COLORS
 from .geometry import GROUPS, ROLES, STATE_COLORS, Drawing, drawing
@@ -67,7 +68,9 @@ __all__ = [
 
 FPS = 30  # frames per simulated second
 MAX_FRAMES = 900  # longer runs are strided
-N_ROAD_SAMPLES = 32  # road points per frame, 3 of them under the axles (~0.3 m apart; keeps an update < 300 KB)
+N_ROAD_SAMPLES = 32  # road points of the drawing, 3 of them under the axles (~0.3 m apart)
+PROFILE_DX = 0.05  # m: spacing of the road profile sent to the browser (off a 1 m bump ramp by < 0.2 mm)
+MAX_PROFILE = 4000  # profile points at most (a long fast run is sampled more coarsely)
 MODE_PHASES = 48  # frames per mode cycle
 MODE_AMPLITUDE = 0.15  # m: largest drawn displacement of a mode at magnification 1
 
@@ -93,6 +96,12 @@ class Frames:
     title: str
     flags: np.ndarray  # (n_frames, len(FLAG_COLUMNS)) float32
     nonlinear: bool = False  # the flags come from a nonlinear run (stops, lift-off)
+    #: The road profile the road columns are read from, sent once instead of per frame: heights (float32) at
+    #: x0 + i·dx (m, distance of axle 1), and the speed; a frame's road sample at s is the profile at v·t − s.
+    profile: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
+    profile_x0: float = 0.0
+    profile_dx: float = 1.0
+    speed: float = 0.0
 
     @property
     def n(self) -> int:
@@ -210,6 +219,25 @@ def frame_flags(sim, times) -> tuple[np.ndarray, bool]:
     return _clean(out), nonlinear
 
 
+def road_profile(road: DistanceRoad, times: np.ndarray, speed: float, road_s: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """The stretch of ``road`` the drawing's samples pass over: (heights float32, x0, dx).
+
+    Covers x = v·t − s for every frame time and drawing sample, at
+    :data:`PROFILE_DX` (coarser for a long fast run, at most :data:`MAX_PROFILE` points).
+    """
+    lo = speed * float(np.min(times)) - float(np.max(road_s))
+    hi = speed * float(np.max(times)) - float(np.min(road_s))
+    dx = max(PROFILE_DX, (hi - lo) / (MAX_PROFILE - 1))
+    n = int(math.ceil((hi - lo) / dx - 1e-9)) + 1
+    return np.asarray(road.height_at(lo + dx * np.arange(n)), dtype=np.float32), lo, dx
+
+
+def profile_heights(profile: np.ndarray, x0: float, dx: float, x: np.ndarray) -> np.ndarray:
+    """Heights at ``x`` read from a profile by linear interpolation (as animate.js reads it)."""
+    grid = x0 + dx * np.arange(profile.size)
+    return np.interp(x, grid, np.asarray(profile, dtype=float))
+
+
 def time_frames(result, variant: str, draw: Drawing | None = None, fps: float = FPS, max_frames: int = MAX_FRAMES) -> Frames:
     """Frames of the time response of ``variant``: its DOFs and u1..u3 interpolated, and the road samples.
 
@@ -241,14 +269,22 @@ def time_frames(result, variant: str, draw: Drawing | None = None, fps: float = 
     u = np.asarray(result.u, dtype=float)
     for i in range(3):
         values[:, draw.n_dof + i] = np.interp(times, np.asarray(result.t, dtype=float), u[:, i])
+    profile, x0, dx = np.zeros(0, np.float32), 0.0, 1.0
     if draw.road_s.size:
         road = _distance_road(result)
         if road is None:
             raise ValueError(f"the drawing has road samples but the road {result.road!r} has no profile in distance")
-        values[:, draw.n_dof + 3 :] = heights_behind(road, times, result.speed, draw.road_s)
+        # the road under the truck is read from one profile (the browser does the same per frame)
+        profile, x0, dx = road_profile(road, times, result.speed, draw.road_s)
+        x = result.speed * times[:, None] - draw.road_s[None, :]
+        values[:, draw.n_dof + 3 :] = profile_heights(profile, x0, dx, x)
+        for j, i in enumerate(draw.road_axle):  # under an axle: exactly the input the model was driven with
+            if i >= 0:
+                values[:, draw.n_dof + 3 + j] = values[:, draw.n_dof + i]
     dt = float(times[1] - times[0]) if times.size > 1 else 1.0 / fps
     title = f"{label_of(result, variant)}: {result.road_label}, {result.speed:g} m/s"
-    return Frames(_clean(values), times, float(times[0]) if times.size else 0.0, dt, False, title, flags, nonlinear)
+    return Frames(_clean(values), times, float(times[0]) if times.size else 0.0, dt, False, title, flags, nonlinear,
+                  profile, float(x0), float(dx), float(result.speed))
 
 
 def mode_frames(result, variant: str, index: int, draw: Drawing | None = None, phases: int = MODE_PHASES,

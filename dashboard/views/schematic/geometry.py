@@ -22,7 +22,7 @@ bokeh object, and the tests call it without a server.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Mapping
 
 import numpy as np
@@ -151,6 +151,8 @@ class Drawing:
     parts: tuple[Part, ...]
     road_s: np.ndarray
     extent: tuple[float, float, float, float]  # x_min, x_max, y_min, y_max
+    #: Per road sample: the axle (0, 1, 2) it lies under, or -1.
+    road_axle: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
 
     @property
     def n_cols(self) -> int:
@@ -517,4 +519,5 @@ def drawing(values, variant, road_samples: int = 0) -> Drawing:
         parts=tuple(b.parts),
         road_s=road_s,
         extent=(-s_hi, -s_lo, GROUND_DEPTH, TOP),
+        road_axle=np.array([next((i for i, a in enumerate(axle_positions(values)) if a == s_j), -1) for s_j in road_s], np.int32),
     )

@@ -22,7 +22,7 @@ from bokeh.plotting import figure
 from model.variants import VARIANTS
 
 from ...state import SessionState
-from ..style import set_changed
+from ..style import add_png_export, set_changed
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
                      schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
@@ -75,14 +75,18 @@ class SchematicView(pn.viewable.Viewer):
         self.frames: Frames | None = None
         self.variant: str | None = None
         self._capacity = dict(glyph_capacity())
+        self._pushes = 0
 
         self.sources = {group: ColumnDataSource(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
-        self.frames_source = ColumnDataSource({"f": np.zeros(0, np.float32)})
+        self.frames_source = ColumnDataSource({"f": np.zeros(0, np.float32)})  # the frames' sent columns, row-major
+        self.road_source = ColumnDataSource({"h": np.zeros(0, np.float32)})  # the road profile (its own length)
+        # the drawing's road sample positions, and the axle each lies under (-1: none; there the road is u_i)
+        self.road_s_source = ColumnDataSource({"s": np.zeros(0, np.float32), "axle": np.zeros(0, np.int32)})
         self.flags_source = ColumnDataSource({"g": np.zeros(0, np.float32)})  # its own source: another length
         self.geometry_source = ColumnDataSource({"y0": np.zeros(0, np.float32)})
         self.jacobian_source = ColumnDataSource(_sparse(np.zeros((0, 0))))
-        self.meta_source = ColumnDataSource({"ncol": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
-                                             "dt": [1.0 / FPS], "mode": [0], **_LOOKS})
+        self.meta_source = ColumnDataSource({"ncol": [0], "nsent": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
+                                             "dt": [1.0 / FPS], "mode": [0], "x0": [0.0], "dx": [1.0], "v": [0.0], **_LOOKS})
         self.box_source = ColumnDataSource({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
         self.time_label = Label(x=10, y=10, x_units="screen", y_units="screen", text="no result",
                                 text_font_size="12pt", text_color="#333333")
@@ -113,6 +117,7 @@ class SchematicView(pn.viewable.Viewer):
         self.callback_args = {
             "player": self.player, "slider": self.magnification, "frames": self.frames_source, "flags": self.flags_source,
             "geom": self.geometry_source, "jac": self.jacobian_source, "meta": self.meta_source, "label": self.time_label,
+            "road": self.road_source, "road_s": self.road_s_source,
             "multi": [self.sources[g] for g, kind, _ in GROUPS if kind != "circle"],
             "flat": [self.sources[g] for g, kind, _ in GROUPS if kind == "circle"],
         }
@@ -140,6 +145,7 @@ class SchematicView(pn.viewable.Viewer):
                      y_axis_label="height (m)")
         fig.toolbar.logo = None
         fig.toolbar.autohide = True
+        add_png_export(fig)
         fig.grid.grid_line_alpha = 0.25
         # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
         box = fig.scatter("x", "y", source=self.box_source, alpha=0, size=0)
@@ -199,6 +205,7 @@ class SchematicView(pn.viewable.Viewer):
         self._push()
 
     def _push(self) -> None:
+        self._pushes += 1
         draw, frames = self.drawing, self.frames
         n = frames.n if frames is not None else 0
         k = self.player.value if 0 <= self.player.value < n else 0
@@ -211,8 +218,8 @@ class SchematicView(pn.viewable.Viewer):
         with pn.io.hold():
             self.player.update(end=max(n - 1, 1), value=k)
             for group, _, _ in GROUPS:
-                # whole: animate.js rewrites these columns in place, so a partial update would mix states
-                self.sources[group].data = data[group]
+                # only the changed columns: animate.js redraws its own frame from scratch after every push (meta)
+                set_changed(self.sources[group], data[group])
             if draw is not None:
                 set_changed(self.geometry_source, {"y0": draw.y0.astype(np.float32)})
                 set_changed(self.jacobian_source, _sparse(draw.J))
@@ -221,10 +228,21 @@ class SchematicView(pn.viewable.Viewer):
             else:
                 self.geometry_source.data = {"y0": np.zeros(0, np.float32)}
                 self.jacobian_source.data = _sparse(np.zeros((0, 0)))
-            self.frames_source.data = {"f": frames.values.ravel() if n else np.zeros(0, np.float32)}
+            # per frame only the DOFs and u1..u3: the road samples are read in the browser from the profile
+            sent = draw.n_cols - draw.road_s.size if draw is not None else 0
+            self.frames_source.data = {"f": np.ascontiguousarray(frames.values[:, :sent]).ravel() if n else np.zeros(0, np.float32)}
+            road_on = n and draw.road_s.size and frames.profile.size
+            set_changed(self.road_source, {"h": frames.profile if road_on else np.zeros(0, np.float32)})
+            set_changed(self.road_s_source, {"s": draw.road_s.astype(np.float32) if road_on else np.zeros(0, np.float32),
+                                             "axle": draw.road_axle if road_on else np.zeros(0, np.int32)})
             set_changed(self.flags_source, {"g": frames.flags.ravel() if n else np.zeros(0, np.float32)})
             self.meta_source.data = {
                 "ncol": [draw.n_cols if draw is not None else 0],
+                "nsent": [sent],
+                "push": [self._pushes],  # always new: the browser redraws its frame after each push
+                "x0": [frames.profile_x0 if frames is not None else 0.0],
+                "dx": [frames.profile_dx if frames is not None else 1.0],
+                "v": [frames.speed if frames is not None else 0.0],
                 "nframe": [n],
                 "nflag": [len(FLAG_COLUMNS)],
                 "t0": [frames.t0 if frames is not None else 0.0],
@@ -265,7 +283,8 @@ class SchematicView(pn.viewable.Viewer):
     def payload_bytes(self) -> int:
         """Bytes of the numeric arrays pushed per update (frames, flags, geometry, glyphs)."""
         total = 0
-        for src in [self.frames_source, self.flags_source, self.geometry_source, self.jacobian_source, *self.sources.values()]:
+        for src in [self.frames_source, self.flags_source, self.geometry_source, self.jacobian_source, self.road_source,
+                    self.road_s_source, *self.sources.values()]:
             for value in src.data.values():
                 if isinstance(value, np.ndarray):
                     total += value.nbytes
