@@ -76,8 +76,10 @@ def labels_of(fig) -> list[str]:
 
 
 def all_figures(app) -> dict[str, list]:
-    views = {name: show(app, name) for name in ("time_response", "tire_loads", "frequency", "hysteresis")}
+    views = {name: show(app, name) for name in ("time_response", "tire_loads", "frequency", "hysteresis", "comfort")}
+    comfort = views["comfort"]
     return {
+        "comfort": [comfort.weighted, comfort.tires, comfort.sweep_aw, comfort.sweep_dlc],
         "time_response": views["time_response"].figures,
         "tire_loads": views["tire_loads"].figures,
         "frequency": [views["frequency"].magnitude, views["frequency"].phase],

@@ -6,7 +6,7 @@ import html
 
 import numpy as np
 import panel as pn
-from bokeh.models import BoxAnnotation, ColumnDataSource, Label, Legend, LegendItem, Range1d, Span
+from bokeh.models import BoxAnnotation, ColumnDataSource, Label, LegendItem, Range1d, Span
 
 from model import Bump, DistanceRoad, RandomRoad
 from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
@@ -14,7 +14,8 @@ from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 from ..controls import checked_input
 from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS
 from .base import TabView
-from .style import DASH, SLOT_COLORS, WIDTH, color_of, decimate_minmax, empty_trace, make_figure
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_label, side_name,
+                    slot_color)
 
 BAND_COLORS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
 
@@ -89,11 +90,13 @@ class ComfortView(TabView):
             for axle in (1, 2, 3):
                 src = empty_trace()
                 self.sources[(slot, f"F{axle}")] = src
-                r = self.tires.line("x", "y", source=src, color=color_of(f"F_t{axle}"), line_dash=DASH[slot], line_width=WIDTH[slot] - 0.6,
-                                    name=f"{slot} total F_t{axle}")
+                r = self.tires.line("x", "y", source=src, color=slot_color(slot, axle - 1, 3), line_dash=DASH[slot],
+                                    line_width=WIDTH[slot] - 0.6, name=f"{slot} total F_t{axle}")
                 t_items.append(LegendItem(label=f"{slot} axle {axle}", renderers=[r]))
-        self.weighted.add_layout(Legend(items=w_items, location="top_right", label_text_font_size="8pt"))
-        self.tires.add_layout(Legend(items=t_items, location="top_right", label_text_font_size="8pt", spacing=0, padding=2))
+        # above the plots, in A/B pairs: no legend covers data
+        self.w_legend = outside_legend(self.weighted, w_items)
+        order = [t_items[i + 3 * j] for i in range(3) for j in range(2)]  # axle 1 A, axle 1 B, axle 2 A ...
+        self.t_legend = outside_legend(self.tires, order)
 
         self.sweep_aw = make_figure("Speed sweep: seat a_w (bands: ISO 2631-1 comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
                                     height=300, y_range=Range1d(0, 2.0))
@@ -108,15 +111,17 @@ class ComfortView(TabView):
         self.sweep_dlc.add_layout(Span(location=1 / 3, dimension="width", line_color="black", line_dash="dotted"))
         self.sweep_dlc.add_layout(Label(x=4, y=1 / 3, x_units="screen", text="DLC = 1/3: 3σ reaches lift-off", text_font_size="8pt"))
         self.sweep_sources = {}
-        a_items = []
+        a_items, d_items = [], []
         for slot in ("A", "B"):
             src = ColumnDataSource(dict(x=np.zeros(0), aw=np.zeros(0), dlc=np.zeros(0)))
             self.sweep_sources[slot] = src
             r = self.sweep_aw.line("x", "aw", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} a_w")
-            self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=2.5, name=f"{slot} DLC")
+            r_dlc = self.sweep_dlc.line("x", "dlc", source=src, color=SLOT_COLORS[slot], line_dash=DASH[slot], line_width=2.5,
+                                        name=f"{slot} DLC")
             a_items.append(LegendItem(label=slot, renderers=[r]))
-        self.sweep_legend = Legend(items=a_items, location="top_right", label_text_font_size="9pt")
-        self.sweep_aw.add_layout(self.sweep_legend)
+            d_items.append(LegendItem(label=slot, renderers=[r_dlc]))
+        self.sweep_legend = outside_legend(self.sweep_aw, a_items)
+        self.dlc_legend = outside_legend(self.sweep_dlc, d_items)
         self.td_sources = {}
         self.td_renderers = []
         for slot in ("A", "B"):
@@ -124,18 +129,18 @@ class ComfortView(TabView):
             self.td_sources[slot] = src
             for fig, col in ((self.sweep_aw, "aw"), (self.sweep_dlc, "dlc")):
                 self.td_renderers.append(fig.line("x", col, source=src, color=SLOT_COLORS[slot], line_dash="dotted", line_width=2,
-                                                  name=f"{slot} time-domain {col}"))
+                                                  name=f"time-domain {slot} {col}"))
                 self.td_renderers.append(fig.scatter("x", col, source=src, color=SLOT_COLORS[slot], size=7,
-                                                     marker="circle" if slot == "A" else "square", name=f"{slot} time-domain {col} points"))
+                                                     marker="circle" if slot == "A" else "square", name=f"time-domain {slot} {col} points"))
         # this run on the sweep (same record: the run's duration, dt and bump timing), and lightly damped speeds
         self.run_sources = {slot: ColumnDataSource(dict(x=[], aw=[], dlc=[])) for slot in ("A", "B")}
         self.light_sources = {slot: ColumnDataSource(dict(x=[], aw=[], dlc=[])) for slot in ("A", "B")}
         for slot in ("A", "B"):
             for fig, col in ((self.sweep_aw, "aw"), (self.sweep_dlc, "dlc")):
                 fig.scatter("x", col, source=self.run_sources[slot], marker="star", size=16, color=SLOT_COLORS[slot],
-                            line_color="black", name=f"{slot} this run {col}")
+                            line_color="black", name=f"this run {slot} {col}")
                 fig.scatter("x", col, source=self.light_sources[slot], marker="circle", size=9, fill_alpha=0,
-                            line_color="#ff7f0e", line_width=2, name=f"{slot} lightly damped {col}")
+                            line_color="#ff7f0e", line_width=2, name=f"lightly damped {slot} {col}")
         self.status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
         self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.td_toggle = pn.widgets.Checkbox.from_param(self.state.param.time_sweep_on, label="time-domain nonlinear sweep", width=220)
@@ -196,6 +201,10 @@ class ComfortView(TabView):
                     self.sources[(slot, f"F{axle}")].data = dict(x=x, y=y)
                 dlc = ", ".join(f"{d:.2f}{mark(f'dlc{i}')}" for i, d in enumerate(tires.dlc, start=1))
                 self.run_sources[slot].data = dict(x=[result.speed], aw=[ride.a_w], dlc=[float(np.max(tires.dlc))])
+                name = side_name(slot, vr)
+                set_label(self.w_legend.items[0 if slot == "A" else 1], f"{name}: Wk seat")
+                for axle in (1, 2, 3):
+                    set_label(self.t_legend.items[2 * (axle - 1) + (slot == "B")], f"{name}: axle {axle}")
                 rows.append(
                     f"<tr><th>{slot}: {html.escape(vr.label)}</th><td>{ride.a_w:.3f}{mark('a_w')}</td><td>{html.escape(ride.comfort)}</td>"
                     f"<td>{ride.vdv:.2f}</td><td>{ride.msdv:.3f}</td><td>{ride.crest_factor:.1f}</td>"
@@ -268,7 +277,9 @@ class ComfortView(TabView):
                         modes = ", ".join(f"'{m}' ({f:.3g} Hz, ζ = {z:.2g})" for m, f, z in vs.light_modes)
                         lines.append(f"- ⚠ **{slot}: {vr.variant}**, {name}: at {n_flag} of {vs.speeds.size} speeds (orange rings) "
                                      f"at least 10 % of it comes from the lightly damped mode {modes}; there it hinges on that small damping.")
-                self.sweep_legend.items[0 if slot == "A" else 1].label = {"value": f"{slot}: {vr.variant} (spectral, linear)"}
+                model = " (its linear model)" if vr.nonlinear else ""
+                for legend in (self.sweep_legend, self.dlc_legend):
+                    set_label(legend.items[0 if slot == "A" else 1], f"{side_name(slot, vr)}{model}: spectral sweep, ★ this run")
                 top = max(top, float(np.nanmax(vs.a_w)))
                 lines.append(f"- **{slot}: {vr.variant}** (linear model): {limit_text(vs.limit, vs.speeds)}")
             self.sweep_aw.y_range.update(start=0.0, end=max(1.0, min(3.0, 1.1 * top)))
