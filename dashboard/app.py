@@ -79,7 +79,7 @@ class App:
         self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width", margin=(0, 10))
         s.param.watch(self._show_error, "error")
         self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
-                            dynamic=True, sizing_mode="stretch_width")
+                            dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
         self.copy_link = pn.widgets.Button(label="Copy link to this configuration", button_type="primary",
                                            button_style="outline", sizing_mode="stretch_width")

@@ -210,10 +210,10 @@ def test_hysteresis_colours_follow_the_side_shown(app):
     view = show(app, "hysteresis")
     app.state.apply_comparison("8dof vs 9dof (nonlinear)")
     view.side = "B"
-    b = {r.name: r.glyph.line_color for r in view.leaf.renderers}
+    b = {r.name: r.glyph.line_color for r in view.leaf.renderers if r.name != "origin"}
     assert all(is_red(c) for c in b.values()) and labels_of(view.leaf)[0].startswith("B 9dof nonlinear: leaf 2")
     view.side = "A"
-    a = {r.name: r.glyph.line_color for r in view.leaf.renderers}
+    a = {r.name: r.glyph.line_color for r in view.leaf.renderers if r.name != "origin"}
     assert all(is_blue(c) for c in a.values()) and labels_of(view.leaf)[0].startswith("A 8dof nonlinear: leaf 2")
     assert a["leaf 2 total"] != a["leaf 3 total"]  # axles 2 and 3 in two shades
 

@@ -14,8 +14,8 @@ from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 from ..controls import checked_input
 from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS
 from .base import TabView
-from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_label, side_name,
-                    slot_color)
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label,
+                    side_name, slot_color, zero_line)
 
 BAND_COLORS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
 
@@ -142,6 +142,8 @@ class ComfortView(TabView):
                 fig.scatter("x", col, source=self.light_sources[slot], marker="circle", size=9, fill_alpha=0,
                             line_color="#ff7f0e", line_width=2, name=f"lightly damped {slot} {col}")
         self.status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
+        self.zero = zero_line([self.weighted, self.tires], 0.0, self.state.duration)
+        self.sweep_zero = zero_line([self.sweep_aw, self.sweep_dlc], float(SWEEP_SPEEDS[0]), float(SWEEP_SPEEDS[-1]))
         self.sweep_text = pn.pane.Markdown("", sizing_mode="stretch_width")
         self.td_toggle = pn.widgets.Checkbox.from_param(self.state.param.time_sweep_on, label="time-domain nonlinear sweep", width=220)
         self.td_run = pn.widgets.Button(label="Run time-domain sweep", color="primary", width=200,
@@ -229,6 +231,7 @@ class ComfortView(TabView):
                 "over the mean static rear-axle load.</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
         self._schedule_sweep()
 
     def _say(self, message: str) -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, LegendItem
+from bokeh.models import Range1d, ColumnDataSource, LegendItem
 
 from .base import TabView
 from ..state import FREQUENCIES_HZ, FREQUENCY_OUTPUTS
@@ -59,7 +59,9 @@ class FrequencyView(TabView):
     def __init__(self, **params):
         super().__init__(**params)
         assert set(OUTPUT_LABELS) == set(FREQUENCY_OUTPUTS)
-        self.magnitude = make_figure("Magnitude", "|H| [dB]", x_label="f [Hz]", x_axis_type="log", height=300)
+        # a fixed frequency axis (the grid's): a log DataRange1d of a hidden plot has nothing to range over
+        self.magnitude = make_figure("Magnitude", "|H| [dB]", x_label="f [Hz]", x_axis_type="log", height=300,
+                                     x_range=Range1d(float(FREQUENCIES_HZ[0]), float(FREQUENCIES_HZ[-1])))
         self.phase = make_figure("Phase", "phase [deg]", x_label="f [Hz]", x_axis_type="log", x_range=self.magnitude.x_range, height=240)
         #: (slot, line index) -> source; ``sources[slot]`` is line 0, the chosen output (or the group's first)
         self.lines: dict[tuple[str, int], ColumnDataSource] = {}
@@ -82,6 +84,10 @@ class FrequencyView(TabView):
             self.mode_sources[slot] = modes
             for fig in (self.magnitude, self.phase):
                 fig.vspan(x="x", source=modes, line_color=SLOT_COLORS[slot], line_dash=DASH[slot], line_alpha=0.35, line_width=1)
+        # the ranges follow the curves only (a vertical span has no y extent to range over)
+        for fig, k in ((self.magnitude, 0), (self.phase, 1)):
+            curves = [rs[k] for rs in self.renderers.values()]
+            fig.y_range.renderers = curves
         # above the magnitude plot, one row per output: A beside B
         self.legend = outside_legend(self.magnitude, [self.items[("A", 0)], self.items[("B", 0)]], ncols=2,
                                      label_text_font_size="9pt")

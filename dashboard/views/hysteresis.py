@@ -80,6 +80,8 @@ class HysteresisView(TabView):
                                 x_label="extension δ [mm] (+ = rebound)", height=380)
         self.pivot = make_figure("Beam pivot: torque vs rotation on its pin", "T [N·m]",
                                  x_label="relative rotation [mrad]", height=380)
+        for fig in (self.leaf, self.pivot):  # the origin: data for the ranges when a side has no beam (8dof)
+            fig.scatter([0.0], [0.0], marker="cross", size=8, color="#9e9e9e", name="origin")
         self.sources: dict[str, ColumnDataSource] = {}
         #: (LegendItem, renderer, what, part, shade) per line: recoloured and renamed for the side shown
         self.lines: list[tuple[LegendItem, object, str, str, int]] = []

@@ -163,6 +163,19 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
     return fig
 
 
+def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
+    """A thin grey y = 0 line in each figure, from one source (update its x when the run's span changes).
+
+    A reference for the eye, and data that keeps every figure's automatic y range
+    defined: without it BokehJS warns "could not set initial ranges" for a figure
+    whose lines are empty (8dof: no th_b) or are laid out while their tab is hidden.
+    """
+    source = ColumnDataSource(dict(x=[float(x0), float(x1)], y=[0.0, 0.0]))
+    for fig in figures:
+        fig.line("x", "y", source=source, color="#9e9e9e", line_width=0.8, name="zero")
+    return source
+
+
 def empty_trace() -> ColumnDataSource:
     """A line's data source, empty until the first result arrives."""
     return ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))

@@ -10,7 +10,7 @@ from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
 from .style import (DASH, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
-                    slot_color)
+                    slot_color, zero_line)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -37,6 +37,7 @@ class TimeResponseView(TabView):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
+
         self.figures = []
         self.legends = []
         #: (LegendItem, slot, DOF output) of every side's line: renamed from each result
@@ -64,6 +65,7 @@ class TimeResponseView(TabView):
                                     renderers=[road.line("x", "y", source=src, color=colour, line_width=2, name=f"u{i}")]))
         self.legends.append(outside_legend(road, items, ncols=3))
         self.figures.append(road)
+        self.zero = zero_line(self.figures, 0.0, self.state.duration)
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
         self.caption = pn.pane.Markdown("", margin=(0, 10))
@@ -95,6 +97,7 @@ class TimeResponseView(TabView):
                 fig.yaxis.axis_label = y_label(outputs[0], prefix)
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
             self.caption.object = (
                 f"**A = {result.a.label}** (blue, solid) vs **B = {result.b.label}** (red, dashed) · {result.road_label} · "
                 f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept)"

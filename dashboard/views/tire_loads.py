@@ -7,7 +7,7 @@ from bokeh.models import ColumnDataSource, LegendItem, Range1d
 
 from .base import TabView
 from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label,
-                    side_name)
+                    side_name, zero_line)
 
 
 class TireLoadsView(TabView):
@@ -43,6 +43,7 @@ class TireLoadsView(TabView):
             self.items.append((item, slot, what))
         outside_legend(fig, items, ncols=2)
         self.figures.append(fig)
+        self.zero = zero_line(self.figures, 0.0, self.state.duration)
 
     def _update(self, *_):
         result = self.state.result
@@ -73,6 +74,7 @@ class TireLoadsView(TabView):
                 + " ".join(vr.static_loads.note for vr in result.variants.values() if vr.static_loads.note) + "</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
+            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
 
     def __panel__(self):
         return pn.Column(self.table, pn.GridBox(*self.figures, ncols=2, sizing_mode="stretch_width"), sizing_mode="stretch_width")

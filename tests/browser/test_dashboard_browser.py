@@ -112,6 +112,7 @@ class PageWatch:
         self.page_errors: list[str] = []
         self.console_errors: list[tuple[str, str]] = []  # (text, url)
         self.failed_requests: list[tuple[str, str]] = []  # (url, failure)
+        self.range_warnings: list[str] = []  # BokehJS: a plot drawn with no data and automatic ranges
         page.on("pageerror", lambda exc: self.page_errors.append(str(exc)))
         page.on("console", self._console)
         page.on("requestfailed", lambda req: self.failed_requests.append((req.url, req.failure or "")))
@@ -119,18 +120,19 @@ class PageWatch:
     def _console(self, msg) -> None:
         if msg.type == "error":
             self.console_errors.append((msg.text, (msg.location or {}).get("url", "")))
+        elif msg.type == "warning" and "could not set initial ranges" in msg.text:
+            self.range_warnings.append(msg.text)
 
     @staticmethod
     def is_local(url: str) -> bool:
         return urlparse(url).hostname in LOCAL_HOSTS or not urlparse(url).scheme.startswith("http")
 
     def check(self) -> None:
+        """No page error, no failed request (the page must work offline: no web fonts, no CDN), a clean console."""
         assert not self.page_errors, f"JavaScript errors on the page: {self.page_errors}"
-        local_failures = [(u, f) for u, f in self.failed_requests if self.is_local(u)]
-        assert not local_failures, f"requests to the dashboard server failed: {local_failures}"
-        unexpected = [(text, url) for text, url in self.console_errors
-                      if not (text.startswith("Failed to load resource") and url and not self.is_local(url))]
-        assert not unexpected, f"console errors: {unexpected}"
+        assert not self.failed_requests, f"failed requests (the page must need no internet): {self.failed_requests}"
+        assert not self.console_errors, f"console errors: {self.console_errors}"
+        assert not self.range_warnings, f"{len(self.range_warnings)} console warnings 'could not set initial ranges'"
 
 
 def start_dashboard(page: Page, url: str) -> float:
@@ -192,8 +194,13 @@ def visible_figures(page: Page) -> list[dict]:
     return page.locator(".bk-Figure:visible").evaluate_all(FIGURES_DRAWN_JS)
 
 
+#: A page closed (reloaded, tab closed) while the server was writing to it: tornado logs it, nothing is wrong.
+_CLOSED_SOCKET = re.compile(r"Task exception was never retrieved\nfuture: <Task finished name='[^']*' "
+                            r"coro=<WebSocketProtocol13\.write_message.*?tornado\.websocket\.WebSocketClosedError\n", re.S)
+
+
 def assert_clean_log(server) -> None:
-    log = server.log_text()
+    log = _CLOSED_SOCKET.sub("", server.log_text())
     assert "Traceback" not in log, "Python traceback in the panel serve log:\n" + log[-4000:]
     assert "ERROR" not in log, "ERROR in the panel serve log:\n" + log[-4000:]
 
@@ -238,9 +245,6 @@ def test_page_renders_without_errors(page: Page, server):
 
     page.wait_for_timeout(300)  # late console messages
     watch.check()
-    non_local = [u for u, _ in watch.failed_requests if not watch.is_local(u)]
-    if non_local:
-        print(f"[browser] ignored failed non-local requests (offline machine): {sorted(set(non_local))}")
     assert_clean_log(server)
 
 
@@ -549,10 +553,10 @@ def test_nonlinear_controls(page: Page, server):
     expect(page.get_by_text(re.compile("^Press Run time-domain sweep"))).to_be_visible()
     button("Run time-domain sweep").click()
     expect(page.get_by_text(re.compile("Computed in"))).to_be_visible(timeout=30000)
-    page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('B time-domain aw').data_source.data.x.length === 8",
+    page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('time-domain B aw').data_source.data.x.length === 8",
                            timeout=TIMEOUT_MS)
     checkbox.uncheck()
-    page.wait_for_function("() => !Bokeh.documents[0].get_model_by_name('B time-domain aw').visible", timeout=TIMEOUT_MS)
+    page.wait_for_function("() => !Bokeh.documents[0].get_model_by_name('time-domain B aw').visible", timeout=TIMEOUT_MS)
     wait_server_idle(page)
     page.wait_for_timeout(300)  # late console messages
     watch.check()

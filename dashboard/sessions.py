@@ -1,0 +1,110 @@
+"""Free a closed browser session: ``pn.state.on_session_destroyed(release)``.
+
+Why a closed session stayed in memory (Panel 1.9.4; measured with
+``benchmarks/bench_serve.py`` and gc referrer walks, see tests/test_sessions.py):
+Panel keeps every JS callback of a widget (``widget.jscallback(...)``,
+``Button.js_on_click(...)``, ``widget.jslink(...)``) in one class-level
+``panel.links.Callback.registry``, a ``WeakKeyDictionary`` keyed by the
+widget.  The value, the ``Callback``, holds the callback's ``args``; the side
+view's args hold the widget itself (``"player": self.player``) and the
+magnification slider, whose ``from_param`` watcher closes over the
+``SessionState``.  A weak key whose value refers back to it is never
+collected, so the registry kept the widget, the state, its ``result`` (the
+time histories of both sides), every view watching the state and their Bokeh
+models: the whole session, for good, after Bokeh had destroyed its document.
+
+:func:`release` removes the closed session's entries from that registry (and
+only those: :func:`track`, a Panel preprocessing hook installed on import,
+records which Panel objects every document rendered); after that the session
+is unreachable and Panel's scheduled ``gc.collect()`` frees it.  Nothing here
+touches a live session, nor an object that another live document also shows.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import weakref
+from typing import Any
+
+from panel.io.state import state as pn_state
+from panel.links import Callback
+from panel.viewable import Viewable
+
+__all__ = ["release", "track", "tracked"]
+
+log = logging.getLogger(__name__)
+
+#: Panel objects rendered into each (live) document, weakly: document -> WeakSet of Viewables.
+_RENDERED: "weakref.WeakKeyDictionary[Any, weakref.WeakSet]" = weakref.WeakKeyDictionary()
+_LOCK = threading.Lock()
+
+
+def track(root_view: Viewable, root_model, changed: Viewable | None = None, old_models=None) -> None:
+    """Panel preprocessing hook: remember the Panel objects a document renders (new roots and changed parts).
+
+    Never raises: a bookkeeping error must not break a page (the session would then only not be released).
+    """
+    try:
+        doc = getattr(root_model, "document", None) or pn_state.curdoc
+        if doc is None:
+            return
+        objects = (changed if changed is not None else root_view).select(Viewable)
+        with _LOCK:
+            seen = _RENDERED.get(doc)
+            if seen is None:
+                seen = _RENDERED[doc] = weakref.WeakSet()
+            seen.update(objects)
+    except Exception:  # noqa: BLE001
+        log.debug("dashboard.sessions.track failed", exc_info=True)
+
+
+def _install() -> None:
+    if track not in Viewable._preprocessing_hooks:
+        Viewable._preprocessing_hooks.append(track)
+
+
+def tracked(doc) -> set:
+    """The Panel objects recorded for a document (for tests and diagnostics)."""
+    with _LOCK:
+        return set(_RENDERED.get(doc, ()))
+
+
+def _drop_callbacks(doc, objects: set) -> int:
+    """Remove the Callbacks/Links registered on ``objects`` unless another live document shows the same object."""
+    registry = Callback.registry  # Link and every Callback subclass share this one dict
+    sources = [source for source in list(registry.keys()) if source in objects]
+    if not sources:
+        return 0
+    with _LOCK:
+        others = [list(seen) for d, seen in _RENDERED.items() if d is not doc]
+    shared = {obj for objs in others for obj in objs}
+    dropped = 0
+    for source in sources:
+        if source not in shared:
+            registry.pop(source, None)
+            dropped += 1
+    return dropped
+
+
+def release(session_context) -> dict:
+    """Session-destroyed hook: free what Panel's registries still hold of this session.
+
+    Register it per session (inside the app factory) with ``pn.state.on_session_destroyed(release)``.
+    Objects also rendered into another live document are left alone; safe to call twice and for a
+    session that never rendered.  Returns what it did: {"callbacks": how many widgets' callbacks were dropped}.
+    """
+    done = {"callbacks": 0}
+    doc = getattr(session_context, "_document", None)
+    if doc is None:
+        return done
+    with _LOCK:
+        seen = _RENDERED.pop(doc, None)
+    objects = set(seen) if seen is not None else set()
+    if not objects:
+        return done
+    done["callbacks"] = _drop_callbacks(doc, objects)
+    return done
+
+
+_install()

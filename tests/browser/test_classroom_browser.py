@@ -1,0 +1,118 @@
+"""Real-browser tests of classroom use: projector layout, shared links, typed-in values, copy link.
+
+The page is driven through its real controls; see test_dashboard_browser.py for the helpers.
+"""
+
+from __future__ import annotations
+
+import re
+from urllib.parse import parse_qs, urlparse
+
+import pytest
+from playwright.sync_api import Page, expect
+
+from test_dashboard_browser import (
+    TIMEOUT_MS, PageWatch, assert_clean_log, checksum, open_dashboard, press_slider, slider, wait_for_new_checksum,
+    wait_server_idle,
+)
+
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
+
+#: Where a figure is on screen (CSS px): the Bokeh view's element box.
+BOX_JS = """(name) => {
+  const d = Bokeh.documents[0];
+  const model = name === 'side view' ? d.get_model_by_name(name)
+              : [...d.all_models].find(m => Array.isArray(m.renderers) && m.renderers.some(r => r.name === name));
+  const view = model && Bokeh.index.find_one(model);
+  if (!view) return null;
+  const r = view.el.getBoundingClientRect();
+  return {top: r.top, bottom: r.bottom, left: r.left, right: r.right};
+}"""
+
+
+def test_projector_shows_side_view_and_plots_together(browser, browser_context_args, server):
+    """At 1280x720 the side view stays on screen while the plots scroll under it."""
+    context = browser.new_context(**{**browser_context_args, "viewport": {"width": 1280, "height": 720}})
+    try:
+        page = context.new_page()
+        watch = PageWatch(page)
+        open_dashboard(page, server.url)
+        wait_server_idle(page)
+        side = page.evaluate(BOX_JS, "side view")
+        assert side["top"] >= 0 and side["bottom"] <= 720 * 0.6, f"the side view takes too much of the screen: {side}"
+        # scroll the plots until the wheels plot (row 3 of the time tab) is in view, as a user scrolls to it
+        page.evaluate("""() => { const d = Bokeh.documents[0];
+          const fig = [...d.all_models].find(m => Array.isArray(m.renderers) && m.renderers.some(r => r.name === 'A z_w1'));
+          Bokeh.index.find_one(fig).el.scrollIntoView({block: 'end'}); }""")
+        page.wait_for_timeout(300)
+        wheels = page.evaluate(BOX_JS, "A z_w1")
+        side_after = page.evaluate(BOX_JS, "side view")
+        assert wheels["top"] >= side_after["bottom"] - 1 and wheels["bottom"] <= 720, (wheels, side_after)
+        assert 0 <= side_after["top"] and side_after["bottom"] <= 720, f"the side view scrolled away: {side_after}"
+        watch.check()
+    finally:
+        context.close()
+
+
+def test_link_restores_state_and_reload_keeps_it(page: Page, server):
+    watch = PageWatch(page)
+    open_dashboard(page, server.url + "?variant_a=9dof-paper&speed=7.5&k_Ls=450000")
+    wait_server_idle(page)
+    expect(slider(page, "k_Ls").locator(".bk-slider-title")).to_have_text("k_Ls [N/m]: 450k")
+    expect(slider(page, "speed v").locator(".bk-slider-title")).to_have_text(re.compile(r"^speed v \[m/s\]: 7\.50?$"))
+    expect(page.get_by_role("button", name="A: 9dof-paper", exact=True)).to_be_visible()
+    # a change goes into the URL; a reload keeps it
+    before = checksum(page, "B z_ch")
+    press_slider(page, "k_Ls", "ArrowRight", 2)
+    wait_for_new_checksum(page, "B z_ch", before)
+    wait_server_idle(page)
+    page.wait_for_function("() => window.location.search.includes('k_Ls=452000')", timeout=TIMEOUT_MS)
+    query = parse_qs(urlparse(page.url).query)
+    assert query["variant_a"] == ["9dof-paper"] and query["speed"] == ["7.5"]
+    page.reload()
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents[0] && Bokeh.documents[0].get_model_by_name('B z_ch')",
+                           timeout=TIMEOUT_MS)
+    expect(slider(page, "k_Ls").locator(".bk-slider-title")).to_have_text("k_Ls [N/m]: 452k")
+    # the open tab is part of the link
+    page.locator(".bk-tab", has_text=re.compile("^Modes$")).click()
+    page.wait_for_function("() => window.location.search.includes('tab=modes')", timeout=TIMEOUT_MS)
+    watch.check()
+    assert_clean_log(server)
+
+
+def test_copy_link_button_copies_the_url(browser, browser_context_args, server):
+    context = browser.new_context(**browser_context_args)
+    context.grant_permissions(["clipboard-read", "clipboard-write"])
+    try:
+        page = context.new_page()
+        watch = PageWatch(page)
+        open_dashboard(page, server.url + "?speed=9")
+        wait_server_idle(page)
+        button = page.get_by_role("button", name="Copy link to this configuration")
+        button.click()
+        expect(page.get_by_role("button", name="Link copied")).to_be_visible()
+        copied = page.evaluate("() => navigator.clipboard.readText()")
+        assert copied == page.url and "speed=9" in copied
+        watch.check()
+    finally:
+        context.close()
+
+
+def test_typed_seed_out_of_range_says_what_is_allowed(page: Page, server):
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    box = page.locator(".bk-input-group", has_text="random seed").locator("input")
+    expect(box).to_have_count(1)
+    box.scroll_into_view_if_needed()
+    for bad in ("99999", "-5"):
+        box.fill(bad)
+        box.press("Enter")
+        expect(page.locator(".alert-danger")).to_contain_text("[0, 10000]")
+        expect(page.locator(".notyf__toast").filter(has_text="random seed").first).to_be_visible()
+        expect(box).to_have_value("1")  # back to the seed in use
+    box.fill("42")
+    box.press("Enter")
+    expect(page.locator(".alert-danger")).to_be_hidden()
+    watch.check()
+    assert_clean_log(server)
