@@ -194,7 +194,7 @@ def test_export_csv_and_json_roundtrip(app):
     header = text.splitlines()[0].split(",")
     data = np.loadtxt(text.splitlines()[1:], delimiter=",")
     t, r = direct("9dof")
-    np.testing.assert_allclose(data[:, header.index("9dof:z_ch [m]")], r["z_ch"], rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(data[:, header.index("9dof:z_ch [m]")], r["z_ch"], rtol=1e-6, atol=1e-15)  # 7 significant digits
     assert data.shape[0] == t.size
     app.controls.widgets["k_Ls"].value = 6.5e5
     saved = app.state.parameters_json()

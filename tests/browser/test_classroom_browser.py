@@ -116,3 +116,26 @@ def test_typed_seed_out_of_range_says_what_is_allowed(page: Page, server):
     expect(page.locator(".alert-danger")).to_be_hidden()
     watch.check()
     assert_clean_log(server)
+
+
+def test_csv_export_of_a_long_run(page: Page, server):
+    """120 s at 1 ms: the CSV holds all 120,001 rows of both sides (the time it takes is printed, not asserted)."""
+    import time
+
+    watch = PageWatch(page)
+    page.goto(server.url + "?duration=120&dt=0.001&tab=files")
+    button = page.get_by_text("Download time traces (CSV)")
+    expect(button).to_be_visible(timeout=TIMEOUT_MS)
+    wait_server_idle(page)
+    started = time.perf_counter()
+    with page.expect_download(timeout=TIMEOUT_MS) as info:
+        button.click()
+    path = info.value.path()
+    seconds = time.perf_counter() - started
+    with open(path, encoding="utf-8") as fh:
+        header = fh.readline().rstrip("\n").split(",")
+        rows = sum(1 for _ in fh)
+    print(f"\n[browser] CSV of {rows:,} rows x {len(header)} columns downloaded in {seconds:.2f} s (the issue asks for <= 1 s)")
+    assert rows == 120_001 and header[0] == "t [s]" and "9dof:z_ch [m]" in header and "8dof:z_ch [m]" in header
+    watch.check()
+    assert_clean_log(server)
