@@ -129,7 +129,16 @@ class Controls(pn.viewable.Viewer):
         note = pn.pane.Markdown("Used only by a side whose model is **nonlinear** (leaf and pivot friction, bump stops, "
                                 "tire lift-off); the linear matrices never read these.", styles={"font-size": "8.5pt"}, margin=(0, 5))
         extra = {"Tandem / walking beam": [beam], "Geometry": [self.distances], "Nonlinear": [note]}.get(group, [])
-        return pn.Card(*extra, *widgets, title=group, collapsed=group not in ("Tandem / walking beam",), sizing_mode="stretch_width")
+        collapsed = group not in ("Tandem / walking beam",)
+        content = [*extra, *widgets]
+        # a collapsed card gets its sliders when first opened: a new session renders ~250 fewer models
+        card = pn.Card(*([] if collapsed else content), title=group, collapsed=collapsed, sizing_mode="stretch_width")
+        if collapsed:
+            def fill(event, card=card, content=content):
+                if not event.new and not len(card):
+                    card[:] = content
+            card.param.watch(fill, "collapsed")
+        return card
 
     def __panel__(self):
         s = self.state

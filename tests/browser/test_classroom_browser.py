@@ -139,3 +139,17 @@ def test_csv_export_of_a_long_run(page: Page, server):
     assert rows == 120_001 and header[0] == "t [s]" and "9dof:z_ch [m]" in header and "8dof:z_ch [m]" in header
     watch.check()
     assert_clean_log(server)
+
+
+def test_a_closed_parameter_card_opens_with_working_sliders(page: Page, server):
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    expect(slider(page, "k_t3")).to_have_count(0)  # a closed card renders nothing
+    page.locator(".card-header", has_text="Tires").first.click()
+    expect(slider(page, "k_t3")).to_have_count(1)
+    before = checksum(page, "B z_w3")
+    press_slider(page, "k_t3", "ArrowRight", 3)
+    wait_for_new_checksum(page, "B z_w3", before)
+    watch.check()
+    assert_clean_log(server)
