@@ -12,12 +12,14 @@ import sys
 from pathlib import Path
 
 import panel as pn
+from bokeh.models import Button, CustomJS
 
 if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
+from dashboard.sessions import release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
 from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
@@ -81,9 +83,11 @@ class App:
         self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
                             dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
-        self.copy_link = pn.widgets.Button(label="Copy link to this configuration", button_type="primary",
-                                           button_style="outline", sizing_mode="stretch_width")
-        self.copy_link.js_on_click(args={"button": self.copy_link, "label": self.copy_link.label}, code=COPY_LINK_JS)
+        # a Bokeh button with its CustomJS set now (see SchematicView: Panel's js_on_click is slow and keeps sessions alive)
+        self.copy_link = Button(label="Copy link to this configuration", button_type="primary", sizing_mode="stretch_width",
+                                margin=(5, 10))
+        self.copy_link.js_on_event("button_click", CustomJS(args={"button": self.copy_link, "label": self.copy_link.label},
+                                                            code=COPY_LINK_JS))
         self.link = LinkSync(s, self.tabs, location, query or {})
         self._tab_changed()
 
@@ -136,7 +140,8 @@ class App:
         return pn.Column(top, self.tabs, sizing_mode="stretch_width")
 
     def sidebar(self) -> list:
-        return [pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), self.copy_link, self.controls]
+        return [pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), pn.pane.Bokeh(self.copy_link, sizing_mode="stretch_width"),
+                self.controls]
 
     def panel(self) -> pn.viewable.Viewable:
         """The whole dashboard as one layout (sidebar beside the main column), e.g. inline in Jupyter."""
@@ -168,8 +173,11 @@ OfflineFast.__name__ = "Fast"  # Panel finds the design's bundled files by the c
 
 def create_app(state: SessionState | None = None) -> pn.template.FastListTemplate:
     """The factory every browser session calls: its own state, views and link to the page URL."""
-    location = pn.state.location if pn.state.curdoc is not None and pn.state.curdoc.session_context else None
-    return App(state, location=location, query=dict(pn.state.session_args) if location is not None else None).template()
+    served = pn.state.curdoc is not None and pn.state.curdoc.session_context
+    location = pn.state.location if served else None
+    if served:  # a closed session's objects are released (only in a server session: the list is global otherwise)
+        pn.state.on_session_destroyed(release)
+    return App(state, location=location, query=dict(pn.state.session_args) if served else None).template()
 
 
 if __name__.startswith("bokeh"):  # served by `panel serve`

@@ -11,7 +11,11 @@ magnification slider, whose ``from_param`` watcher closes over the
 ``SessionState``.  A weak key whose value refers back to it is never
 collected, so the registry kept the widget, the state, its ``result`` (the
 time histories of both sides), every view watching the state and their Bokeh
-models: the whole session, for good, after Bokeh had destroyed its document.
+models: the whole session, for good, after Bokeh had destroyed its document
+(~13 MB per closed session at commit f49e029).  The dashboard's own JS
+callbacks are now Bokeh-level ``CustomJS`` on Bokeh models (the side view's
+sliders and buttons, the copy-link button), so they never enter the registry;
+:func:`release` stays as the guard for any Panel-level JS callback a view adds.
 
 :func:`release` removes the closed session's entries from that registry (and
 only those: :func:`track`, a Panel preprocessing hook installed on import,

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, CustomJS, DataRange1d, Label, Slider
+from bokeh.models import Button, ColumnDataSource, CustomJS, DataRange1d, Label, Slider
 from bokeh.plotting import figure
 
 from model.variants import VARIANTS
@@ -96,13 +96,15 @@ class SchematicView(pn.viewable.Viewer):
         # a Bokeh model, not a Panel widget: the JS callbacks (CustomJS args) refer to it directly
         self.player = Slider(start=0, end=1, value=0, step=1, title="", show_value=False, sizing_mode="stretch_width",
                              margin=(12, 10, 5, 10))
-        self.play = pn.widgets.Button(label="▶ Play", width=90, button_type="primary", margin=(5, 5))
-        self.step_back = pn.widgets.Button(label="◀", width=40, margin=(5, 2), description="one frame back")
-        self.step_on = pn.widgets.Button(label="▶|", width=40, margin=(5, 2), description="one frame on")
+        # Bokeh buttons with their CustomJS set before any document holds them: Panel's js_on_click walks the
+        # whole document per call (~0.15 s a session each) and its registry of callbacks would keep a closed
+        # session's widgets alive
+        self.play = Button(label="▶ Play", width=90, button_type="primary", margin=(5, 5))
+        self.step_back = Button(label="◀", width=40, margin=(5, 2))  # one frame back
+        self.step_on = Button(label="▶|", width=40, margin=(5, 2))  # one frame on
         play_args = {"slider": self.player, "play": self.play, "interval": PLAYER_INTERVAL_MS}
-        self.play.js_on_click(args={**play_args, "step": 0}, code=PLAY_JS)
-        self.step_back.js_on_click(args={**play_args, "step": -1}, code=PLAY_JS)
-        self.step_on.js_on_click(args={**play_args, "step": 1}, code=PLAY_JS)
+        for button, step in ((self.play, 0), (self.step_back, -1), (self.step_on, 1)):
+            button.js_on_event("button_click", CustomJS(args={**play_args, "step": step}, code=PLAY_JS))
         # Bokeh models too (the callbacks' args); the state follows the magnification both ways
         self.magnification = Slider(start=0.5, end=50.0, step=0.5, value=state.magnification, title="magnification ×",
                                     width=170, margin=(0, 10))
@@ -130,7 +132,8 @@ class SchematicView(pn.viewable.Viewer):
         state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
         self._layout = pn.Column(
             pn.pane.Bokeh(self.figure, sizing_mode="stretch_width", height=_HEIGHT),
-            pn.Row(self.step_back, self.play, self.step_on, pn.pane.Bokeh(self.player, sizing_mode="stretch_width"),
+            pn.Row(*(pn.pane.Bokeh(b) for b in (self.step_back, self.play, self.step_on)),
+                   pn.pane.Bokeh(self.player, sizing_mode="stretch_width"),
                    pn.pane.Bokeh(self.magnification, width=170), self.toggle, self.about, sizing_mode="stretch_width"),
             sizing_mode="stretch_width",
         )

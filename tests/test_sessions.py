@@ -1,0 +1,195 @@
+"""Closed browser sessions are released: nothing of a closed session (its SessionState, its Panel objects,
+its Bokeh document) survives on the server.
+
+A real Panel server runs in a thread of this process (``panel.io.server.get_server``)
+and serves a small wrapper of the real app (``dashboard.app.create_app``) that
+registers :func:`dashboard.sessions.release`; ``bokeh.client.ClientSession`` opens
+real websocket sessions (the server builds each one's document; the client does not
+pull it: deserializing the document in this process would cost seconds per session).
+The server discards a closed session after 100 ms (``unused_session_lifetime``), so
+the test only polls, with generous timeouts, for the server's own cleanup.  Without
+``release``, Panel's ``Callback.registry`` keeps every widget with a JS callback of a
+closed session (and, at f49e029, the whole session through the side view's callbacks),
+see dashboard/sessions.py.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import gc
+import socket
+import threading
+import time
+import weakref
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.xdist_group("sessions")
+
+ROOT = Path(__file__).resolve().parents[1]
+WRAPPER = f"""
+import sys
+sys.path.insert(0, {str(ROOT)!r})
+import panel as pn
+from dashboard.app import create_app
+from dashboard.sessions import release
+
+pn.state.on_session_destroyed(release)
+create_app().servable(title="Tandem ride")
+"""
+TIMEOUT = 60.0
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait(predicate, what: str, timeout: float = TIMEOUT) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+        time.sleep(0.05)
+
+
+def _new_states(before: set[int]) -> list:
+    from dashboard.state import SessionState
+
+    gc.collect()
+    return [o for o in gc.get_objects() if isinstance(o, SessionState) and id(o) not in before]
+
+
+class _Server:
+    """get_server() on its own IOLoop in a daemon thread."""
+
+    def __init__(self, app: Path):
+        from panel.io.server import get_server
+        from tornado.ioloop import IOLoop
+
+        self.port = _free_port()
+        self.url = f"http://127.0.0.1:{self.port}/{app.stem}"
+        self.path = "/" + app.stem
+        ready = threading.Event()
+        self.error: BaseException | None = None
+
+        def run():
+            try:
+                asyncio.set_event_loop(asyncio.new_event_loop())
+                self.loop = IOLoop.current()
+                self.server = get_server({app.stem: app}, port=self.port, address="127.0.0.1",
+                                         websocket_origin=[f"127.0.0.1:{self.port}"], loop=self.loop, start=False,
+                                         show=False, check_unused_sessions_milliseconds=100,
+                                         unused_session_lifetime_milliseconds=100)
+                self.server.start()
+            except BaseException as err:  # noqa: BLE001 - reported to the test thread
+                self.error = err
+                ready.set()
+                return
+            ready.set()
+            self.loop.start()
+            self.loop.close()
+
+        self.thread = threading.Thread(target=run, daemon=True, name="panel-server")
+        self.thread.start()
+        ready.wait(TIMEOUT)
+        if self.error is not None:
+            raise self.error
+
+    @property
+    def context(self):
+        return self.server._tornado._applications[self.path]
+
+    def session_count(self) -> int:
+        return len(list(self.context.sessions))
+
+    def server_document(self, session_id: str):
+        return self.context.get_session(session_id).document
+
+    def stop(self) -> None:
+        def shutdown():
+            self.server.stop()
+            self.loop.stop()
+
+        self.loop.add_callback(shutdown)
+        self.thread.join(TIMEOUT)
+
+
+def _open(url: str):
+    """A real websocket session: the server builds the app's document for it (as for a browser tab)."""
+    from bokeh.client import ClientSession
+    from bokeh.util.token import generate_session_id
+
+    client = ClientSession(session_id=generate_session_id(), websocket_url=url.replace("http://", "ws://", 1) + "/ws")
+    client.connect()
+    assert client.connected, f"no websocket session at {url}: {client.error_reason} {client.error_detail}"
+    return client
+
+
+@pytest.fixture
+def server(tmp_path):
+    app = tmp_path / "app_released.py"
+    app.write_text(WRAPPER)
+    srv = _Server(app)
+    yield srv
+    srv.stop()
+
+
+def test_closed_sessions_are_released(server):
+    from panel.links import Callback
+
+    from dashboard import sessions
+    from dashboard.state import SessionState
+
+    gc.collect()
+    before = {id(o) for o in gc.get_objects() if isinstance(o, SessionState)}
+
+    clients = [_open(server.url) for _ in range(4)]
+    keep, closing = clients[0], clients[1:]
+    # one state per open session: the check below would see a survivor
+    states = _new_states(before)
+    assert len(states) == len(clients), f"{len(states)} new SessionState objects for {len(clients)} open sessions"
+    refs = [weakref.ref(s) for s in states]
+    del states
+    keep_doc = server.server_document(keep.id)
+    keep_objects = sessions.tracked(keep_doc)
+    assert keep_objects, "dashboard.sessions.track recorded nothing for a rendered session"
+    keep_callbacks = [obj for obj in keep_objects if obj in Callback.registry]
+    # every Panel object and the Bokeh document of the sessions about to close, weakly
+    closing_docs = [server.server_document(client.id) for client in closing]
+    closing_objects = [weakref.ref(obj) for doc in closing_docs for obj in sessions.tracked(doc)]
+    closing_docs = [weakref.ref(doc) for doc in closing_docs]
+    assert len(closing_objects) >= len(closing) * len(keep_objects) // 2
+
+    for client in closing:
+        client.close()
+    _wait(lambda: server.session_count() == 1, "the server to discard the closed sessions")
+
+    def one_left() -> bool:
+        gc.collect()
+        return sum(r() is not None for r in refs) == 1
+
+    _wait(one_left, "the closed sessions' SessionState objects to be collected", timeout=20)
+    # not only the states: nothing of what the closed sessions rendered (e.g. a button with a JS callback) stays
+    survivors = [type(r()).__name__ for r in closing_objects if r() is not None]
+    assert not survivors, f"{len(survivors)} Panel objects of closed sessions survived: {sorted(set(survivors))}"
+    assert all(r() is None for r in closing_docs), "a closed session's Bokeh document survived"
+
+    # releasing the closed sessions left the open one alone: its document, state and JS callbacks
+    assert server.server_document(keep.id) is keep_doc
+    (alive,) = [r() for r in refs if r() is not None]
+    assert alive.result is not None and alive.param.watchers
+    assert all(obj in Callback.registry for obj in keep_callbacks)
+    assert sessions.tracked(keep_doc) >= keep_objects
+
+    del alive, keep_objects, keep_callbacks, keep_doc
+    keep.close()
+    _wait(lambda: server.session_count() == 0, "the server to discard the last session")
+
+    def none_left() -> bool:
+        gc.collect()
+        return all(r() is None for r in refs)
+
+    _wait(none_left, "the last session's SessionState to be collected", timeout=20)
