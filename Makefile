@@ -41,9 +41,11 @@ run: env
 test: test-env chromium
 	$(PY) -m pytest -n 2 --dist loadgroup -q
 
-bench: env
+bench: test-env
 	$(PY) benchmarks/bench_simulate.py
+	$(PY) benchmarks/bench_nonlinear.py
 	$(PY) benchmarks/bench_dashboard.py
+	$(PY) benchmarks/bench_serve.py --quick
 
 screenshot: test-env chromium
 	SCREENSHOT_PATH=$(CURDIR)/assets/screenshot.png $(PY) -m pytest -q tests/browser -k screenshot
