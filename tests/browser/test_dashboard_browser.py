@@ -113,6 +113,9 @@ class PageWatch:
         self.console_errors: list[tuple[str, str]] = []  # (text, url)
         self.failed_requests: list[tuple[str, str]] = []  # (url, failure)
         self.range_warnings: list[str] = []  # BokehJS: a plot drawn with no data and automatic ranges
+        self.requests: list[str] = []  # every URL the page asked for
+        page.on("request", lambda req: self.requests.append(req.url))
+        page.on("response", lambda resp: resp.status >= 400 and self.failed_requests.append((resp.url, f"HTTP {resp.status}")))
         page.on("pageerror", lambda exc: self.page_errors.append(str(exc)))
         page.on("console", self._console)
         page.on("requestfailed", lambda req: self.failed_requests.append((req.url, req.failure or "")))
@@ -125,7 +128,7 @@ class PageWatch:
 
     @staticmethod
     def is_local(url: str) -> bool:
-        return urlparse(url).hostname in LOCAL_HOSTS or not urlparse(url).scheme.startswith("http")
+        return urlparse(url).hostname in LOCAL_HOSTS or urlparse(url).scheme in ("blob", "data")
 
     def check(self) -> None:
         """No page error, no failed request (the page must work offline: no web fonts, no CDN), a clean console."""

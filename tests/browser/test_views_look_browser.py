@@ -9,21 +9,22 @@ from __future__ import annotations
 import re
 import struct
 from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 from playwright.sync_api import Page, expect
 
+from test_dashboard_browser import TIMEOUT_MS, assert_clean_log, wait_server_idle
+from test_dashboard_browser import PageWatch as Watch
+from test_dashboard_browser import open_dashboard as _open_dashboard
+
+
+def open_dashboard(page: Page, url: str) -> None:
+    _open_dashboard(page, url)
+    wait_server_idle(page)
+
 pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 
-TIMEOUT_MS = 30_000
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1", "[::1]"}
 PNG_TITLE = "Save PNG (2×)"
-
-READY_JS = """() => {
-  const d = window.Bokeh && Bokeh.documents && Bokeh.documents[0];
-  return !!(d && d.is_idle && d.get_model_by_name('A z_ch') != null && d.get_model_by_name('B z_ch') != null);
-}"""
 
 #: The figure drawing a named renderer: its CSS size, and the devicePixelRatio and legend swatch canvases' width.
 FIGURE_JS = """(name) => {
@@ -54,37 +55,6 @@ BUTTON_JS = """([name, title]) => {
   walk(view.el.shadowRoot || view.el);
   return hits.length === 1 ? hits[0] : null;
 }"""
-
-
-class Watch:
-    """Every request, failed request, console error and page error of a page."""
-
-    def __init__(self, page: Page):
-        self.requests: list[str] = []
-        self.failed: list[tuple[str, str]] = []
-        self.console_errors: list[str] = []
-        self.page_errors: list[str] = []
-        page.on("request", lambda req: self.requests.append(req.url))
-        page.on("requestfailed", lambda req: self.failed.append((req.url, req.failure or "")))
-        page.on("response", lambda resp: resp.status >= 400 and self.failed.append((resp.url, f"HTTP {resp.status}")))
-        page.on("console", lambda msg: msg.type == "error" and self.console_errors.append(msg.text))
-        page.on("pageerror", lambda exc: self.page_errors.append(str(exc)))
-
-    @staticmethod
-    def is_local(url: str) -> bool:
-        parsed = urlparse(url)
-        return parsed.hostname in LOCAL_HOSTS or parsed.scheme in ("blob", "data")
-
-    def check(self) -> None:
-        assert not self.page_errors, f"JavaScript errors on the page: {self.page_errors}"
-        assert not self.failed, f"failed requests: {self.failed}"
-        assert not self.console_errors, f"console errors: {self.console_errors}"
-
-
-def open_dashboard(page: Page, url: str) -> None:
-    page.goto(url, wait_until="commit")
-    page.wait_for_function(READY_JS, timeout=TIMEOUT_MS)
-    expect(page.locator(".loader.spin")).to_have_count(0, timeout=TIMEOUT_MS)
 
 
 def png_size(path: Path) -> tuple[int, int]:
@@ -187,5 +157,4 @@ def test_equations_typeset_offline(page: Page, server):
     remote = sorted({url for url in watch.requests if not watch.is_local(url)})
     assert not remote, f"requests off the machine: {remote}"
     watch.check()
-    log = server.log_text()
-    assert "Traceback" not in log and "ERROR" not in log, log[-4000:]
+    assert_clean_log(server)
