@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 
-from dashboard.app import App  # noqa: E402
+from dashboard.app import TABS, App  # noqa: E402
 
 GOAL_MS = 30.0
 NONLINEAR_GOAL_MS = 60.0
@@ -49,7 +49,10 @@ def main(repeats: int = 40) -> None:
           f"(p90 {sorted(times)[int(0.9 * len(times))]:.1f} ms, n={repeats}); goal <= {GOAL_MS:.0f} ms "
           f"-> {'OK' if med <= GOAL_MS else 'MISSED'}")
     print(f"  of which model solve (2 variants, {app.state.result.t.size:,} samples each): median {statistics.median(solve):.1f} ms")
-    # opening a tab after a change: its redraw (the comfort tab includes its speed sweep)
+    # opening a tab after a change: its redraw (the comfort tab includes its speed sweep); each tab's view is
+    # built first (a session builds it when the tab is first shown), so this times the redraw alone
+    for _, attr, _ in TABS:
+        app.view(attr)
     for index, view in enumerate(app.tab_views):
         if view is None or index == 0:
             continue
@@ -83,7 +86,7 @@ def nonlinear_case(app: App, slider, repeats: int) -> None:
           f"solved + visible views updated: median {med:.1f} ms (p90 {sorted(times)[int(0.9 * len(times))]:.1f} ms); "
           f"goal <= {NONLINEAR_GOAL_MS:.0f} ms -> {'OK' if med <= NONLINEAR_GOAL_MS else 'MISSED'}")
     print(f"  of which model solve (state.result.compute_ms): median {statistics.median(solve):.1f} ms")
-    index = app.tab_views.index(app.hysteresis)
+    index = next(i for i, (_, attr, _) in enumerate(TABS) if attr == "hysteresis")
     samples = []
     for i in range(5):
         app.tabs.active = 0
