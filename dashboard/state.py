@@ -45,7 +45,7 @@ from model.loads import StaticLoads, static_axle_loads, tire_load_report
 
 __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES",
            "FREQUENCIES_HZ", "FREQUENCY_OUTPUTS", "SWEEP_SPEEDS", "RANDOM_ROAD_LENGTH", "MODEL_KINDS", "COMPARISONS",
-           "side_label", "SETTINGS", "configuration_from_json", "TIME_SWEEP_SPEEDS", "TIME_SWEEP_DURATION", "RMS_OUTPUTS", "MARKER_OUTPUTS"]
+           "side_label", "SETTINGS", "configuration_from_json", "sweep_record", "TIME_SWEEP_SPEEDS", "TIME_SWEEP_DURATION", "RMS_OUTPUTS", "MARKER_OUTPUTS"]
 
 DEFAULT_VALUES: dict[str, float] = {spec.name: spec.default for spec in PARAMETER_SPECS}
 QUANTITY_PREFIX = {"displacement": "", "velocity": "v_", "acceleration": "a_"}
@@ -463,13 +463,9 @@ class SessionState(param.Parameterized):
         key = ("sweep", self.comfort_threshold, self.route_length_km)
         if key not in result.extras:
             names = tuple(dict.fromkeys(vr.variant for vr in result.variants.values()))
-            record = {}
-            if isinstance(result.road, DistanceRoad) and not isinstance(result.road, RandomRoad):
-                lead = max(0.0, result.road.extent[0] / result.speed)
-                record = dict(record_time=float(result.t[-1]), lead_time=lead, dt=float(result.t[1] - result.t[0]))
             result.extras[key] = speed_sweep(TruckParameters(**result.parameters), variants=names,
                                              speeds=SWEEP_SPEEDS, road=result.road, comfort_threshold=self.comfort_threshold,
-                                             route_length=1e3 * self.route_length_km, **record)
+                                             route_length=1e3 * self.route_length_km, **sweep_record(result))
         return result.extras[key]
 
     def random_road_check(self) -> dict:
@@ -543,6 +539,18 @@ class SessionState(param.Parameterized):
                 rms = {name: (*values, spectral[name]) for name, values in rms.items()}
             result.extras[key] = (eq, rms)
         return result.extras[key]
+
+
+def sweep_record(result: Result) -> dict:
+    """The run's record as ``speed_sweep`` takes it (road defined in distance; {} for a random road).
+
+    Every speed is measured over the run's duration at its dt, axle 1 reaching the
+    road's start when it does in the run (a bump: ``start_time``).
+    """
+    if not isinstance(result.road, DistanceRoad) or isinstance(result.road, RandomRoad):
+        return {}
+    return dict(record_time=float(result.t[-1]), lead_time=max(0.0, result.road.extent[0] / result.speed),
+                dt=float(result.t[1] - result.t[0]))
 
 
 def configuration_from_json(data: dict) -> dict:

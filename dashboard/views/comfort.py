@@ -12,10 +12,10 @@ from model import Bump, DistanceRoad, RandomRoad
 from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 
 from ..controls import checked_input
-from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS
+from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS, sweep_record
 from .base import TabView
-from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label,
-                    side_name, slot_color, zero_line)
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_label, side_name,
+                    slot_color, span_zero_line, zero_line)
 
 BAND_COLORS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
 
@@ -64,9 +64,9 @@ def sweep_road_text(road, route_length_km: float, result=None) -> str:
     what = "the bump" if isinstance(road, Bump) else "the uploaded profile"
     if result is None:
         return what
-    lead = max(0.0, road.extent[0] / result.speed)
-    return (f"{what}, every speed over this run's record ({result.t[-1]:g} s at dt = {1e3 * (result.t[1] - result.t[0]):g} ms, "
-            f"axle 1 reaching the road's start at {lead:.3g} s), so at {result.speed:g} m/s it is this run (★)")
+    record = sweep_record(result)
+    return (f"{what}, every speed over this run's record ({record['record_time']:g} s at dt = {1e3 * record['dt']:g} ms, "
+            f"axle 1 reaching the road's start at {record['lead_time']:.3g} s), so at {result.speed:g} m/s it is this run (★)")
 
 
 class ComfortView(TabView):
@@ -231,7 +231,7 @@ class ComfortView(TabView):
                 "over the mean static rear-axle load.</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
-            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
+            span_zero_line(self.zero, result.t)
         self._schedule_sweep()
 
     def _say(self, message: str) -> None:

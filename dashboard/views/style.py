@@ -176,6 +176,11 @@ def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
     return source
 
 
+def span_zero_line(source: ColumnDataSource, t) -> None:
+    """Stretch a :func:`zero_line` over the run's time span ``t[0]..t[-1]``."""
+    set_changed(source, dict(x=[float(t[0]), float(t[-1])], y=[0.0, 0.0]))
+
+
 def empty_trace() -> ColumnDataSource:
     """A line's data source, empty until the first result arrives."""
     return ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))

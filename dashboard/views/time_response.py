@@ -10,7 +10,7 @@ from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
 from .style import (DASH, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
-                    slot_color, zero_line)
+                    slot_color, span_zero_line, zero_line)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -97,7 +97,7 @@ class TimeResponseView(TabView):
                 fig.yaxis.axis_label = y_label(outputs[0], prefix)
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
-            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
+            span_zero_line(self.zero, result.t)
             self.caption.object = (
                 f"**A = {result.a.label}** (blue, solid) vs **B = {result.b.label}** (red, dashed) · {result.road_label} · "
                 f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept)"

@@ -7,7 +7,7 @@ from bokeh.models import ColumnDataSource, LegendItem, Range1d
 
 from .base import TabView
 from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label,
-                    side_name, zero_line)
+                    side_name, span_zero_line, zero_line)
 
 
 class TireLoadsView(TabView):
@@ -74,7 +74,7 @@ class TireLoadsView(TabView):
                 + " ".join(vr.static_loads.note for vr in result.variants.values() if vr.static_loads.note) + "</p>"
             )
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
-            set_changed(self.zero, dict(x=[float(result.t[0]), float(result.t[-1])], y=[0.0, 0.0]))
+            span_zero_line(self.zero, result.t)
 
     def __panel__(self):
         return pn.Column(self.table, pn.GridBox(*self.figures, ncols=2, sizing_mode="stretch_width"), sizing_mode="stretch_width")

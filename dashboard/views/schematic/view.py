@@ -112,7 +112,6 @@ class SchematicView(pn.viewable.Viewer):
         state.param.watch(lambda e: setattr(self.magnification, "value", e.new), "magnification")
         self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"}, value=state.schematic_variant,
                                                   button_type="primary", button_style="outline", width=230, margin=(5, 5))
-        self.caption = pn.pane.Markdown("", sizing_mode="stretch_width", styles={"font-size": "0.85em"}, margin=(0, 10))
         self.about = pn.widgets.TooltipIcon(value="", margin=(12, 5))  # what the drawing shows, without taking a line
 
         # the sources go to the callback as two lists, looped over in animate.js
@@ -255,8 +254,7 @@ class SchematicView(pn.viewable.Viewer):
             }
             self.time_label.text = frame_label(frames, k)
             self.figure.title.text = frames.title if frames is not None else "Side view (no result yet)"
-            self.caption.object = self._caption(draw, frames)
-            self.about.value = self.caption.object.replace("**", "")
+            self.about.value = self._caption(draw, frames).replace("**", "")  # a tooltip shows plain text
 
     def _caption(self, draw: Drawing | None, frames: Frames | None) -> str:
         if draw is None:
