@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 
-from dashboard.app import TABS, App  # noqa: E402
+from dashboard.app import TAB_INDEX, TABS, App  # noqa: E402
 
 GOAL_MS = 30.0
 NONLINEAR_GOAL_MS = 60.0
@@ -86,7 +86,7 @@ def nonlinear_case(app: App, slider, repeats: int) -> None:
           f"solved + visible views updated: median {med:.1f} ms (p90 {sorted(times)[int(0.9 * len(times))]:.1f} ms); "
           f"goal <= {NONLINEAR_GOAL_MS:.0f} ms -> {'OK' if med <= NONLINEAR_GOAL_MS else 'MISSED'}")
     print(f"  of which model solve (state.result.compute_ms): median {statistics.median(solve):.1f} ms")
-    index = next(i for i, (_, attr, _) in enumerate(TABS) if attr == "hysteresis")
+    index = TAB_INDEX["hysteresis"]
     samples = []
     for i in range(5):
         app.tabs.active = 0

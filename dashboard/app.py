@@ -49,6 +49,8 @@ TABS = (
     ("equations", "equations", EquationsView),
     ("files", "export", ExportView),
 )
+#: Tab position by view attribute.
+TAB_INDEX = {attr: index for index, (_, attr, _) in enumerate(TABS)}
 #: Copies the page URL (the configuration) to the clipboard; plain http on a classroom network has no
 #: clipboard API, so it falls back to a text area copy, and last to a prompt to copy by hand.
 COPY_LINK_JS = """
@@ -88,14 +90,14 @@ class App:
                                 margin=(5, 10))
         self.copy_link.js_on_event("button_click", CustomJS(args={"button": self.copy_link, "label": self.copy_link.label},
                                                             code=COPY_LINK_JS))
-        self.link = LinkSync(s, self.tabs, location, query or {})
+        self.link = LinkSync(s, self.tabs, [key for key, _, _ in TABS], location, query or {})
         self._tab_changed()
 
     # -- tabs, built when first shown ---------------------------------------
     def view(self, name: str):
         """The view of a tab by its attribute name (``"comfort"``), built on first use."""
         if name not in self._views:
-            index = next(i for i, (_, attr, _) in enumerate(TABS) if attr == name)
+            index = TAB_INDEX[name]
             cls = TABS[index][2]
             view = cls(state=self.state, active=False) if issubclass(cls, TabView) else cls(state=self.state)
             self._views[name] = view
@@ -104,7 +106,7 @@ class App:
 
     def __getattr__(self, name: str):
         # app.comfort, app.modes ...: the tab views, built on first access
-        if name.startswith("_") or name not in {attr for _, attr, _ in TABS}:
+        if name.startswith("_") or name not in TAB_INDEX:
             raise AttributeError(name)
         return self.view(name)
 
@@ -115,7 +117,7 @@ class App:
 
     def show(self, name: str) -> None:
         """Open the tab of a view (by attribute name), building it if needed."""
-        self.tabs.active = next(i for i, (_, attr, _) in enumerate(TABS) if attr == name)
+        self.tabs.active = TAB_INDEX[name]
 
     def _tab_changed(self, *_) -> None:
         # the shown tab's view is built now; a view redraws only while it is on screen

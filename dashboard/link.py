@@ -75,16 +75,17 @@ class LinkSync:
     ----------
     state : SessionState
     tabs : panel.Tabs
-        The tabs, in the order of :data:`TAB_KEYS`.
+    keys : sequence of str
+        The link key of each tab, in tab order (keys of :data:`TAB_KEYS`).
     location : panel.io.location.Location or None
         The session's ``pn.state.location`` (None outside a server session: nothing to sync).
     query : mapping
         The query the page was opened with (``pn.state.session_args``).
     """
 
-    def __init__(self, state: SessionState, tabs, location, query: Mapping[str, object]):
+    def __init__(self, state: SessionState, tabs, keys, location, query: Mapping[str, object]):
         self.state, self.tabs, self.location = state, tabs, location
-        self.keys = list(TAB_KEYS)
+        self.keys = list(keys)
         query = {k: v for k, v in query.items() if not k.startswith("bokeh-")}
         if query:
             try:

@@ -76,6 +76,13 @@ MARKER_OUTPUTS = tuple(f"contact{i}" for i in (1, 2, 3)) + tuple(f"F_bs{i}" for 
 SETTINGS = ("variant_a", "model_a", "variant_b", "model_b", "road", "bump_height", "ramp_length", "plateau_length", "speed",
             "start_time", "road_class", "road_seed", "duration", "dt", "quantity", "magnification", "schematic_variant",
             "comfort_threshold", "exposure_hours", "route_length_km", "linearization_method")
+#: The configuration file's road and simulation blocks: (field in the file, setting), written and read alike.
+FILE_FIELDS = {
+    "road": (("kind", "road"), ("bump_height_m", "bump_height"), ("ramp_length_m", "ramp_length"),
+             ("plateau_length_m", "plateau_length"), ("speed_mps", "speed"), ("start_time_s", "start_time"),
+             ("iso_class", "road_class"), ("seed", "road_seed")),
+    "simulation": (("duration_s", "duration"), ("dt_s", "dt")),
+}
 #: What the messages call the typed-in settings.
 SETTING_LABELS = {"road_seed": "random seed", "exposure_hours": "daily exposure [h]",
                   "route_length_km": "route length [km]", "duration": "duration [s]", "speed": "speed [m/s]"}
@@ -336,23 +343,15 @@ class SessionState(param.Parameterized):
                 "variants": [self.variant_a, self.variant_b],
                 "models": [self.model_a, self.model_b],
                 "road": self.road_settings(),
-                "simulation": {"duration_s": self.duration, "dt_s": self.dt},
+                "simulation": {field_name: getattr(self, name) for field_name, name in FILE_FIELDS["simulation"]},
                 "settings": settings,
             },
             indent=2,
         )
 
     def road_settings(self) -> dict:
-        return {
-            "kind": self.road,
-            "bump_height_m": self.bump_height,
-            "ramp_length_m": self.ramp_length,
-            "plateau_length_m": self.plateau_length,
-            "speed_mps": self.speed,
-            "start_time_s": self.start_time,
-            "iso_class": self.road_class,
-            "seed": self.road_seed,
-        }
+        """The road block of the configuration file (:data:`FILE_FIELDS`)."""
+        return {field_name: getattr(self, name) for field_name, name in FILE_FIELDS["road"]}
 
     # -- solving -------------------------------------------------------------
     def _road(self):
@@ -568,16 +567,9 @@ def configuration_from_json(data: dict) -> dict:
             if not isinstance(data[key], list) or len(data[key]) != 2:
                 raise ValueError(f"{key} must be a list of two (sides A and B); got {data[key]!r}")
             out.update(zip(names, data[key]))
-    road = data.get("road", {})
-    for field_name, name in (("kind", "road"), ("bump_height_m", "bump_height"), ("ramp_length_m", "ramp_length"),
-                             ("plateau_length_m", "plateau_length"), ("speed_mps", "speed"), ("start_time_s", "start_time"),
-                             ("iso_class", "road_class"), ("seed", "road_seed")):
-        if field_name in road:
-            out[name] = road[field_name]
-    sim = data.get("simulation", {})
-    for field_name, name in (("duration_s", "duration"), ("dt_s", "dt")):
-        if field_name in sim:
-            out[name] = sim[field_name]
+    for block, fields in FILE_FIELDS.items():
+        given = data.get(block, {})
+        out.update({name: given[field_name] for field_name, name in fields if field_name in given})
     if out.get("road") == "uploaded CSV":  # the file itself is not in the JSON
         out["road"] = "bump"
     return out
