@@ -8,6 +8,7 @@ of ~90 ms for 25,001 steps of the 9-DOF model.
 from __future__ import annotations
 
 import numba
+import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
@@ -68,3 +69,52 @@ def matrix_recursion(Phi, forcing, x0, out):  # pragma: no cover - compiled
                 acc += Phi[i, j] * out[k, j]
             out[k + 1, i] = acc if abs(acc) >= 1e-200 else 0.0
     return out
+
+
+@numba.njit(cache=True, nogil=True)
+def pole_clusters(base, extra, f_modes, gammas, min_gamma_ratio, max_gamma_ratio, step, rel_step):  # pragma: no cover - compiled
+    """The sorted union of a log grid, extra points and a cluster f_d + γ·sinh(u) on each lightly damped pole.
+
+    The clusters of :func:`model.spectral.pole_grid`: u runs over ±asinh(reach)
+    in steps of about ``step``, with reach = max(2, rel_step·f_d/(step·γ)), for
+    every pole with min_gamma_ratio·f_d <= γ < max_gamma_ratio·f_d.  Points
+    outside [base[0], base[-1]] are dropped, and points closer than a relative
+    1e-10 to the next are merged (the last of them is kept).
+    """
+    f_lo, f_top = base[0], base[-1]
+    sizes = np.zeros(f_modes.size, dtype=np.int64)
+    u_maxes = np.zeros(f_modes.size)
+    for j in range(f_modes.size):
+        fd, gamma = f_modes[j], gammas[j]
+        if min_gamma_ratio * fd <= gamma < max_gamma_ratio * fd:
+            u_maxes[j] = np.arcsinh(max(2.0, rel_step * fd / (step * gamma)))
+            sizes[j] = 2 * int(np.ceil(u_maxes[j] / step)) + 1
+    # the extra and cluster points, sorted, then merged into the (sorted) log grid
+    added = np.empty(extra.size + sizes.sum())
+    added[: extra.size] = extra
+    at = extra.size
+    for j in range(f_modes.size):
+        n = sizes[j]
+        for i in range(n):  # as np.linspace(-u_max, u_max, n)
+            u = -u_maxes[j] + (2.0 * u_maxes[j]) * i / (n - 1)
+            added[at + i] = f_modes[j] + gammas[j] * np.sinh(u)
+        at += n
+    added = np.sort(added[(added >= f_lo) & (added <= f_top)])
+    merged = np.empty(base.size + added.size)
+    i = j = 0
+    for k in range(merged.size):
+        if j >= added.size or (i < base.size and base[i] <= added[j]):
+            merged[k] = base[i]
+            i += 1
+        else:
+            merged[k] = added[j]
+            j += 1
+    # keep a point only if the next is more than a relative 1e-10 above it (ln ratio > 1e-10)
+    out = np.empty(merged.size)
+    n_out = 0
+    for k in range(merged.size - 1):
+        if merged[k + 1] - merged[k] > 1e-10 * merged[k]:
+            out[n_out] = merged[k]
+            n_out += 1
+    out[n_out] = merged[-1]
+    return out[: n_out + 1]

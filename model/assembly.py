@@ -59,8 +59,17 @@ class Matrices:
     nonlinear: tuple[NonlinearRow, ...] = ()
 
 
-def _value(values: Mapping[str, float], name: str | None) -> float:
-    return 0.0 if name is None else float(values[name])
+def _value(values: Mapping[str, float], name: str | None):
+    """A float for one design, an array (...,) for a batch."""
+    if name is None:
+        return 0.0
+    value = np.asarray(values[name], dtype=float)
+    return float(value) if value.ndim == 0 else value
+
+
+def _outer(value, J: np.ndarray) -> np.ndarray:
+    """value·JᵀJ, broadcast over a batch of designs."""
+    return np.asarray(value)[..., None, None] * (J[..., :, None] * J[..., None, :])
 
 
 def assemble(elements: Sequence[Element], dofs: Sequence[str], values: Mapping[str, float]) -> Matrices:
@@ -73,7 +82,9 @@ def assemble(elements: Sequence[Element], dofs: Sequence[str], values: Mapping[s
     dofs : sequence of str
         Generalized coordinates, in matrix order.
     values : mapping
-        Parameter values by name (SI units).
+        Parameter values by name (SI units): floats, or arrays of one shape
+        (a batch of designs); then every matrix gets that shape in front,
+        e.g. M (N, n, n).
 
     Returns
     -------
@@ -81,10 +92,11 @@ def assemble(elements: Sequence[Element], dofs: Sequence[str], values: Mapping[s
     """
     index = {name: i for i, name in enumerate(dofs)}
     n = len(dofs)
-    M, C, K = (np.zeros((n, n)) for _ in range(3))
-    K_u, C_u = np.zeros((n, N_ROAD)), np.zeros((n, N_ROAD))
-    gravity = np.zeros(n)
-    weight = 0.0
+    batch = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+    M, C, K = (np.zeros(batch + (n, n)) for _ in range(3))
+    K_u, C_u = np.zeros(batch + (n, N_ROAD)), np.zeros(batch + (n, N_ROAD))
+    gravity = np.zeros(batch + (n,))
+    weight = np.zeros(batch) if batch else 0.0
     deflections: dict[str, np.ndarray] = {}
     tires: list[tuple[np.ndarray, float, float] | None] = [None] * N_ROAD
     nonlinear: list[NonlinearRow] = []
@@ -93,24 +105,24 @@ def assemble(elements: Sequence[Element], dofs: Sequence[str], values: Mapping[s
         if isinstance(element, Mass):
             J = element.at.row(values, index)
             m = _value(values, element.value)
-            M += m * np.outer(J, J)
+            M += _outer(m, J)
             if element.translational:
-                gravity -= m * GRAVITY * J
+                gravity -= np.asarray(m)[..., None] * GRAVITY * J
                 weight += m * GRAVITY
         elif isinstance(element, SpringDamper):
             J = element.a.row(values, index) - element.b.row(values, index)
-            K += _value(values, element.k) * np.outer(J, J)
-            C += _value(values, element.c) * np.outer(J, J)
+            K += _outer(_value(values, element.k), J)
+            C += _outer(_value(values, element.c), J)
             if element.label:
                 deflections[element.label] = J
         elif isinstance(element, Tire):
             J = element.wheel.row(values, index)
             k, c = _value(values, element.k), _value(values, element.c)
-            K += k * np.outer(J, J)
-            C += c * np.outer(J, J)
+            K += _outer(k, J)
+            C += _outer(c, J)
             # V = ½k(Jq − u)²: the cross term −k·Jq·u gives the input force +k·Jᵀ·u
-            K_u[:, element.road] += k * J
-            C_u[:, element.road] += c * J
+            K_u[..., element.road] += np.asarray(k)[..., None] * J
+            C_u[..., element.road] += np.asarray(c)[..., None] * J
             tires[element.road] = (J, k, c)
             nonlinear.append(NonlinearRow("contact", f"contact{element.road + 1}", -J, (k, c), element.road))
         elif isinstance(element, Friction):

@@ -6,7 +6,8 @@ list of them into M, C, K and the road-input matrices from the energies
 
     T = ½·m·(J q̇)²,   V = ½·k·((J_a − J_b) q)²,   D = ½·c·((J_a − J_b) q̇)²,
 
-so every matrix is symmetric by construction.
+so every matrix is symmetric by construction.  A row J broadcasts: with
+arrays of values (a batch of designs, :mod:`model.batch`) it has shape (..., n).
 """
 
 from __future__ import annotations
@@ -41,12 +42,18 @@ BODIES: dict[str, tuple[str, str, str]] = {
 
 
 def position(at: str, values: Mapping[str, float]) -> float:
-    """A longitudinal position: a parameter name, 's_1' (the front axle) or 's_p' (the bogie pivot)."""
+    """A longitudinal position: a parameter name, 's_1' (the front axle) or 's_p' (the bogie pivot).
+
+    A float for one design; an array when ``values`` holds arrays (a batch of designs).
+    """
     if at == "s_1":
         return 0.0
     if at == "s_p":
         return 0.5 * (values["s_2"] + values["s_3"])
-    return float(values[at])
+    value = np.asarray(values[at], dtype=float)
+    return float(value) if value.ndim == 0 else value
+
+
 
 
 @dataclass(frozen=True)
@@ -78,9 +85,10 @@ class BodyPoint:
 
     def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
         z, th, cg = BODIES[self.body]
-        out = np.zeros(len(index))
-        out[index[z]] = 1.0
-        out[index[th]] = values[cg] - position(self.at, values)
+        lever = values[cg] - position(self.at, values)
+        out = np.zeros(np.shape(lever) + (len(index),))
+        out[..., index[z]] = 1.0
+        out[..., index[th]] = lever
         return out
 
 
@@ -97,8 +105,9 @@ class BeamEnd:
 
     def row(self, values: Mapping[str, float], index: Mapping[str, int]) -> np.ndarray:
         l_Ls = 0.5 * (values["s_3"] - values["s_2"])
-        out = self.pivot.row(values, index).copy()
-        out[index["th_b"]] += self.sign * l_Ls
+        pivot = self.pivot.row(values, index)
+        out = np.broadcast_to(pivot, np.broadcast_shapes(np.shape(l_Ls), pivot.shape[:-1]) + pivot.shape[-1:]).copy()
+        out[..., index["th_b"]] += self.sign * l_Ls
         return out
 
 

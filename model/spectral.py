@@ -23,12 +23,14 @@ Pure numerics: numpy.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 
+from ._kernels import pole_clusters
 from .frequency import delayed_sum, transfer
 from . import _checks
 from .modal import LIGHT_DAMPING, UNDAMPED_ZETA, check_random_road_damping, light_band, light_modes, modes
@@ -44,6 +46,7 @@ __all__ = [
     "random_road_band",
     "random_road_spectra",
     "integration_grid",
+    "pole_grid",
     "trapezoid_weights",
     "temporal_psd",
     "combined_response",
@@ -92,29 +95,35 @@ def integration_grid(model, f_lo: float, f_hi: float, n_points: int) -> np.ndarr
         cap (250 Hz, or 5x the highest mode or tire corner) when the band
         reaches further; a point at 0.8·f_top is included for the tail fit.
     """
-    lam = model.eigen.values
+    corners = [k / (2 * np.pi * c) for _, k, c in model.matrices.tires if c > 0]
+    return pole_grid(model.eigen.values, max(corners, default=0.0), f_lo, f_hi, n_points)
+
+
+@functools.lru_cache(maxsize=64)
+def _log_grid(f_lo: float, f_top: float, n_points: int) -> np.ndarray:
+    grid = np.geomspace(f_lo, f_top, n_points)
+    grid.flags.writeable = False  # shared by every caller
+    return grid
+
+
+def pole_grid(eigenvalues: np.ndarray, top_corner_hz: float, f_lo: float, f_hi: float, n_points: int) -> np.ndarray:
+    """The grid of :func:`integration_grid` from a model's eigenvalues and its highest tire-damping corner (Hz, 0 for none).
+
+    Shared with the batched designs of :mod:`model.batch_spectral`, so both
+    integrate on the same points.
+    """
+    lam = np.asarray(eigenvalues)
     poles = lam[lam.imag > 1e-9]  # one of each oscillatory pair
     f_modes = poles.imag / (2 * np.pi)
     # tire damping adds the corner k_t/(2π c_t) above which F_t ~ c_t·jω·u
-    corners = [k / (2 * np.pi * c) for _, k, c in model.matrices.tires if c > 0]
-    cap = max(_F_CAP_HZ, _CAP_OVER_TOP_MODE * max([*f_modes, *corners], default=0.0))
+    cap = max(_F_CAP_HZ, _CAP_OVER_TOP_MODE * max(float(np.max(f_modes, initial=0.0)), top_corner_hz))
     f_top = f_hi if f_hi <= cap else max(cap, 4.0 * f_lo)
-    parts = [np.geomspace(f_lo, f_top, n_points), [_TAIL_FIT_RATIO * f_top]]
     rel_step = math.log(f_top / f_lo) / (n_points - 1)  # log-grid spacing, relative
-    for fd, gamma in zip(f_modes, np.abs(poles.real) / (2 * np.pi)):
-        # an undamped pole (γ ≈ 0, e.g. exactly 0.0) needs no cluster: inside the band it has
-        # been rejected (infinite variance), outside it the cluster would be dropped anyway
-        if UNDAMPED_ZETA * fd <= gamma < _POLE_MAX_RELATIVE_WIDTH * fd:
-            # flanks reach where the cluster spacing (step × distance) matches the log grid
-            reach = max(2.0, rel_step * fd / (_POLE_STEP * gamma))
-            u_max = math.asinh(reach)
-            u = np.linspace(-u_max, u_max, 2 * int(math.ceil(u_max / _POLE_STEP)) + 1)
-            parts.append(fd + gamma * np.sinh(u))
-    f = np.concatenate([np.asarray(p, dtype=float) for p in parts])
-    f = np.unique(f[(f >= f_lo) & (f <= f_top)])
-    # drop points closer than a relative 1e-10 (duplicates from overlapping clusters)
-    keep = np.r_[np.diff(np.log(f)) > 1e-10, True]  # keeps f_top itself
-    return f[keep]
+    # an undamped pole (γ ≈ 0, e.g. exactly 0.0) needs no cluster: inside the band it has
+    # been rejected (infinite variance), outside it the cluster would be dropped anyway;
+    # the flanks reach where the cluster spacing (step × distance) matches the log grid
+    return pole_clusters(_log_grid(f_lo, f_top, n_points), np.array([_TAIL_FIT_RATIO * f_top]), f_modes,
+                         np.abs(poles.real) / (2 * np.pi), UNDAMPED_ZETA, _POLE_MAX_RELATIVE_WIDTH, _POLE_STEP, rel_step)
 
 
 def trapezoid_weights(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

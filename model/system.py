@@ -24,7 +24,7 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
+__all__ = ["TruckModel", "build_model", "build_outputs", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
 
@@ -173,71 +173,7 @@ class TruckModel:
 
     # -- outputs ---------------------------------------------------------------
     def _build_outputs(self) -> OutputSet:
-        n, dofs = self.n_dof, self.dofs
-        A_low, B_low = self.A[n:], self.B[n:]
-        Minv_C_u = self.Minv_C_u
-        zeros_u = np.zeros(3)
-        rows: list[tuple[str, str, str, np.ndarray, np.ndarray, np.ndarray]] = []
-
-        def add(name, unit, doc, c, d=zeros_u, e=zeros_u):
-            rows.append((name, unit, doc, np.asarray(c, float), np.asarray(d, float), np.asarray(e, float)))
-
-        eye = np.eye(n)
-        for i, dof in enumerate(dofs):
-            unit = _DOF_UNITS.get(dof, "m")
-            rate = "rad/s" if unit == "rad" else "m/s"
-            acc = "rad/s²" if unit == "rad" else "m/s²"
-            add(dof, unit, f"{dof} displacement from static equilibrium", np.concatenate([eye[i], np.zeros(n)]))
-            add(f"v_{dof}", rate, f"{dof} velocity", np.concatenate([np.zeros(n), eye[i]]), Minv_C_u[i])
-            add(f"a_{dof}", acc, f"{dof} acceleration", A_low[i], B_low[i], Minv_C_u[i])
-
-        # chassis motion at the axles and cabin mounts (the paper's x_ch1..3, x_chC1,2)
-        values = self.values
-        s_ch = values["s_ch"]
-        for label, s in (("a1", 0.0), ("a2", values["s_2"]), ("a3", values["s_3"]), ("cm1", values["s_cm1"]), ("cm2", values["s_cm2"])):
-            row = np.zeros(2 * n)
-            row[dofs.index("z_ch")], row[dofs.index("th_ch")] = 1.0, s_ch - s
-            where = f"axle {label[1]}" if label.startswith("a") else f"cabin mount {label[2]}"
-            add(f"z_ch_{label}", "m", f"chassis displacement at {where}", row)
-
-        # element deflections (+ = extension: the upper point moves up relative to the lower)
-        short = {"suspension": "d_s", "leaf spring": "d_Ls", "cabin mount": "d_cm"}
-        for label, J in self.matrices.deflections.items():
-            if label == "beam pivot":
-                continue
-            kind, _, number = label.rpartition(" ")
-            name = f"{short[kind]}{number}" if kind in short else "d_" + label.replace(" ", "_")
-            add(name, "m", f"{label} extension (+ = rebound)", np.concatenate([J, np.zeros(n)]))
-
-        # beam-end displacements (the paper's x_LLs1, x_LLs2)
-        if "th_b" in dofs:
-            for wheel in (2, 3):
-                J = self.matrices.deflections[f"leaf spring {wheel}"] + eye[dofs.index(f"z_w{wheel}")]
-                add(f"z_Ls{wheel}", "m", f"beam end over wheel {wheel}, displacement", np.concatenate([J, np.zeros(n)]))
-
-        # dynamic tire force, + = more compression: k(u − z_w) + c(u̇ − ż_w)
-        for axle, (J, k, c) in enumerate(self.matrices.tires):
-            e_u = np.eye(3)[axle]
-            add(
-                f"F_t{axle + 1}",
-                "N",
-                f"dynamic tire force, axle {axle + 1} (+ = more compression)",
-                np.concatenate([-k * J, -c * J]),
-                k * e_u - c * (J @ Minv_C_u),
-                c * e_u,
-            )
-        for axle in range(3):
-            add(f"u{axle + 1}", "m", f"road height under axle {axle + 1}", np.zeros(2 * n), np.eye(3)[axle])
-
-        names = tuple(r[0] for r in rows)
-        return OutputSet(
-            names,
-            {r[0]: r[1] for r in rows},
-            {r[0]: r[2] for r in rows},
-            np.array([r[3] for r in rows]),
-            np.array([r[4] for r in rows]),
-            np.array([r[5] for r in rows]),
-        )
+        return build_outputs(self.dofs, self.matrices, self.values, self.A, self.B, self.Minv_C_u)
 
     # -- eigen-decomposition ---------------------------------------------------
     @cached_property
@@ -298,6 +234,80 @@ class TruckModel:
         from .frequency import frequency_response
 
         return frequency_response(self, f_hz, outputs=outputs, speed=speed)
+
+
+def build_outputs(dofs, matrices: Matrices, values, A: np.ndarray, B: np.ndarray, Minv_C_u: np.ndarray) -> OutputSet:
+    """The named outputs y = C x + D u + E u̇ of a model, or of a batch of designs.
+
+    With batched matrices (A of shape (..., 2n, 2n), values arrays of shape
+    (...)), C, D and E get the batch shape in front: (..., n_out, 2n) and
+    (..., n_out, 3); one definition of every output serves both.
+    """
+    n = len(dofs)
+    batch = A.shape[:-2]
+    A_low, B_low = A[..., n:, :], B[..., n:, :]
+    zeros_u = np.zeros(3)
+    rows: list[tuple[str, str, str, np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def add(name, unit, doc, c, d=zeros_u, e=zeros_u):
+        rows.append((name, unit, doc, *(np.broadcast_to(np.asarray(x, float), batch + np.shape(x)[-1:]) for x in (c, d, e))))
+
+    eye = np.eye(n)
+    zeros_n = np.zeros(batch + (n,))
+    for i, dof in enumerate(dofs):
+        unit = _DOF_UNITS.get(dof, "m")
+        rate = "rad/s" if unit == "rad" else "m/s"
+        acc = "rad/s²" if unit == "rad" else "m/s²"
+        add(dof, unit, f"{dof} displacement from static equilibrium", np.concatenate([eye[i], np.zeros(n)]))
+        add(f"v_{dof}", rate, f"{dof} velocity", np.concatenate([np.zeros(n), eye[i]]), Minv_C_u[..., i, :])
+        add(f"a_{dof}", acc, f"{dof} acceleration", A_low[..., i, :], B_low[..., i, :], Minv_C_u[..., i, :])
+
+    # chassis motion at the axles and cabin mounts (the paper's x_ch1..3, x_chC1,2)
+    s_ch = np.asarray(values["s_ch"], float)
+    for label, s in (("a1", 0.0), ("a2", values["s_2"]), ("a3", values["s_3"]), ("cm1", values["s_cm1"]), ("cm2", values["s_cm2"])):
+        row = np.zeros(batch + (2 * n,))
+        row[..., dofs.index("z_ch")], row[..., dofs.index("th_ch")] = 1.0, s_ch - s
+        where = f"axle {label[1]}" if label.startswith("a") else f"cabin mount {label[2]}"
+        add(f"z_ch_{label}", "m", f"chassis displacement at {where}", row)
+
+    # element deflections (+ = extension: the upper point moves up relative to the lower)
+    short = {"suspension": "d_s", "leaf spring": "d_Ls", "cabin mount": "d_cm"}
+    for label, J in matrices.deflections.items():
+        if label == "beam pivot":
+            continue
+        kind, _, number = label.rpartition(" ")
+        name = f"{short[kind]}{number}" if kind in short else "d_" + label.replace(" ", "_")
+        add(name, "m", f"{label} extension (+ = rebound)", np.concatenate([J + zeros_n, zeros_n], axis=-1))
+
+    # beam-end displacements (the paper's x_LLs1, x_LLs2)
+    if "th_b" in dofs:
+        for wheel in (2, 3):
+            J = matrices.deflections[f"leaf spring {wheel}"] + eye[dofs.index(f"z_w{wheel}")]
+            add(f"z_Ls{wheel}", "m", f"beam end over wheel {wheel}, displacement", np.concatenate([J + zeros_n, zeros_n], axis=-1))
+
+    # dynamic tire force, + = more compression: k(u − z_w) + c(u̇ − ż_w)
+    for axle, (J, k, c) in enumerate(matrices.tires):
+        e_u = np.eye(3)[axle]
+        k, c = np.asarray(k, float)[..., None], np.asarray(c, float)[..., None]
+        J = J + zeros_n
+        add(
+            f"F_t{axle + 1}",
+            "N",
+            f"dynamic tire force, axle {axle + 1} (+ = more compression)",
+            np.concatenate([-k * J, -c * J], axis=-1),
+            k * e_u - c * np.einsum("...n,...nr->...r", J, Minv_C_u),
+            c * e_u,
+        )
+    for axle in range(3):
+        add(f"u{axle + 1}", "m", f"road height under axle {axle + 1}", np.zeros(2 * n), np.eye(3)[axle])
+
+    names = tuple(r[0] for r in rows)
+    return OutputSet(
+        names,
+        {r[0]: r[1] for r in rows},
+        {r[0]: r[2] for r in rows},
+        *(np.stack([r[j] for r in rows], axis=-2) for j in (3, 4, 5)),
+    )
 
 
 @single_blas_thread
