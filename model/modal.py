@@ -19,6 +19,7 @@ says so, and which zero damping parameters would damp it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple, Sequence
 
 import numpy as np
 import scipy.linalg
@@ -26,11 +27,15 @@ import scipy.linalg
 from ._blas import single_blas_thread
 from .elements import SpringDamper, Tire
 from .parameters import SPECS_BY_NAME
-from .variants import VARIANTS
+from .variants import COMMON_DOFS, VARIANTS
 
 __all__ = [
     "ModalAnalysis",
     "modes",
+    "MacMatrix",
+    "MacPair",
+    "mac_matrix",
+    "MAC_TIE",
     "DOF_LABELS",
     "dominant_dof",
     "UNDAMPED_ZETA",
@@ -118,6 +123,8 @@ class ModalAnalysis:
         Zero-frequency modes (frequency 0 Hz, not NaN).
     undamped_frequency_hz, undamped_shapes, undamped_labels :
         From K φ = ω² M φ (mass-normalized shapes), including rigid modes at 0 Hz.
+    mass : ndarray (n_dof, n_dof), optional
+        The model's mass matrix M, which weighs shapes against each other (:func:`mac_matrix`).
     """
 
     dofs: tuple[str, ...]
@@ -133,6 +140,7 @@ class ModalAnalysis:
     undamped_frequency_hz: np.ndarray
     undamped_shapes: np.ndarray
     undamped_labels: tuple[str, ...]
+    mass: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.frequency_hz.size
@@ -223,7 +231,140 @@ def modes(model) -> ModalAnalysis:
         undamped_frequency_hz=np.sqrt(w2) / (2 * np.pi),
         undamped_shapes=phi,
         undamped_labels=undamped_labels,
+        mass=M,
     )
+
+
+# ---------------------------------------------------------------------------
+# modal assurance criterion between two models
+# ---------------------------------------------------------------------------
+
+
+#: MAC values this close to a row's best count as a tie in :meth:`MacMatrix.pairs`.
+MAC_TIE = 0.01
+
+
+class MacPair(NamedTuple):
+    """A mode of model a and its best match in model b."""
+
+    index_a: int
+    label_a: str
+    frequency_a_hz: float
+    index_b: int
+    label_b: str
+    frequency_b_hz: float
+    mac: float
+
+
+@dataclass(frozen=True)
+class MacMatrix:
+    """Mass-weighted MAC between the undamped, non-rigid modes of two analyses.
+
+    Attributes
+    ----------
+    labels_a, labels_b : tuple of str
+        The modes' labels (``undamped_labels``), ascending in frequency.
+    frequency_a_hz, frequency_b_hz : ndarray
+        Their undamped natural frequencies, Hz.
+    matrix : ndarray (n_a, n_b)
+        MAC_ij in [0, 1]: 1 for the same shape, 0 for M-orthogonal shapes.
+    dofs : tuple of str
+        The DOFs the shapes were compared on.
+    """
+
+    labels_a: tuple[str, ...]
+    labels_b: tuple[str, ...]
+    frequency_a_hz: np.ndarray
+    frequency_b_hz: np.ndarray
+    matrix: np.ndarray
+    dofs: tuple[str, ...]
+
+    def pairs(self) -> tuple[MacPair, ...]:
+        """For each mode of a, the mode of b with the largest MAC (empty when b has no modes).
+
+        MAC values within :data:`MAC_TIE` of the best are a tie, won by the
+        nearest frequency: two modes of b that differ only on DOFs left out
+        of the comparison look alike on the rest (the 9dof beam walk and beam
+        pitch both move wheels 2 and 3 against each other; only th_b differs).
+        """
+        pairs = []
+        for i, row in enumerate(self.matrix):
+            if row.size == 0:
+                return ()
+            tied = np.flatnonzero(row >= row.max() - MAC_TIE)
+            j = int(tied[np.argmin(np.abs(np.log(self.frequency_b_hz[tied] / self.frequency_a_hz[i])))])
+            pairs.append(MacPair(i, self.labels_a[i], float(self.frequency_a_hz[i]), j, self.labels_b[j],
+                                 float(self.frequency_b_hz[j]), float(row[j])))
+        return tuple(pairs)
+
+
+# a restricted shape whose modal mass on the compared DOFs is below this share of the largest one has no
+# motion there to compare: its MAC row or column is 0, not 0/0
+_MAC_EMPTY = 1e-12
+
+
+def mac_matrix(a: ModalAnalysis, b: ModalAnalysis, dofs: Sequence[str] = COMMON_DOFS) -> MacMatrix:
+    """Modal assurance criterion between the undamped mode shapes of two models.
+
+    MAC_ij = (φ_iᵀ M_c ψ_j)² / ((φ_iᵀ M_c φ_i)(ψ_jᵀ M_c ψ_j)), with φ_i the
+    undamped, non-rigid shapes of ``a`` and ψ_j those of ``b``, both restricted
+    to ``dofs``.  The dot products are weighted by M_c, model a's mass matrix
+    on those DOFs.  The DOFs mix metres and radians: unweighted, a pitch angle
+    (a few mrad where a wheel moves centimetres) would count as nothing, and
+    the result would change with the units.  Weighted, φᵀM_cφ is twice the
+    kinetic energy at unit modal velocity, in the same unit (J) for every
+    DOF.  The undamped shapes are M-orthogonal, so a model compared with
+    itself on all its DOFs gives the identity.  MAC(a, b) is MAC(b, a)ᵀ
+    wherever the two mass matrices agree on ``dofs`` (9dof with m_Ls > 0
+    adds the beam's mass to the chassis).  Restricted to fewer DOFs than a
+    model has, two of its modes that differ only on the DOFs left out look
+    alike (9dof on the common DOFs: the beam walk and beam pitch).
+
+    Parameters
+    ----------
+    a, b : ModalAnalysis
+        ``modes(model)`` of two models, e.g. 8dof and 9dof from the same
+        parameters.  ``a`` must come from :func:`modes`, which records the
+        model's mass matrix (``mass``).
+    dofs : sequence of str
+        DOFs both models have; by default the eight every variant shares.
+
+    Returns
+    -------
+    MacMatrix
+
+    Raises
+    ------
+    ValueError
+        When a DOF of ``dofs`` is missing from either analysis.
+    """
+    dofs = tuple(dofs)
+    for name, md in (("a", a), ("b", b)):
+        missing = [d for d in dofs if d not in md.dofs]
+        if missing:
+            raise ValueError(f"mac_matrix: DOF(s) {missing} not in analysis {name} (its DOFs: {', '.join(md.dofs)})")
+    if not dofs:
+        raise ValueError("mac_matrix: dofs must name at least one DOF")
+    if a.mass is None:
+        raise ValueError("mac_matrix: analysis a has no mass matrix; make it with modes(model)")
+    ia = [a.dofs.index(d) for d in dofs]
+    ib = [b.dofs.index(d) for d in dofs]
+    M_c = a.mass[np.ix_(ia, ia)]
+    keep_a, keep_b = a.undamped_frequency_hz > 0, b.undamped_frequency_hz > 0  # rigid modes sit at exactly 0 Hz
+    phi = np.real(a.undamped_shapes[np.ix_(ia, np.flatnonzero(keep_a))])
+    psi = np.real(b.undamped_shapes[np.ix_(ib, np.flatnonzero(keep_b))])
+    cross = phi.T @ M_c @ psi
+    mass_a = np.einsum("ni,nm,mi->i", phi, M_c, phi)
+    mass_b = np.einsum("nj,nm,mj->j", psi, M_c, psi)
+    # a shape's scale cancels; one with (almost) no motion on these DOFs matches nothing
+    scale = max(float(np.max(mass_a, initial=0.0)), float(np.max(mass_b, initial=0.0)), 1e-300)
+    ok_a, ok_b = mass_a > _MAC_EMPTY * scale, mass_b > _MAC_EMPTY * scale
+    denom = np.outer(np.where(ok_a, mass_a, 1.0), np.where(ok_b, mass_b, 1.0))
+    mac = np.where(np.outer(ok_a, ok_b), cross**2 / denom, 0.0)
+    labels_a = tuple(lab for lab, k in zip(a.undamped_labels, keep_a) if k)
+    labels_b = tuple(lab for lab, k in zip(b.undamped_labels, keep_b) if k)
+    return MacMatrix(labels_a, labels_b, a.undamped_frequency_hz[keep_a].copy(), b.undamped_frequency_hz[keep_b].copy(),
+                     np.clip(mac, 0.0, 1.0), dofs)  # Cauchy-Schwarz bounds it; clip the rounding
 
 
 # ---------------------------------------------------------------------------

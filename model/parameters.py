@@ -3,14 +3,19 @@ Tatra T810 defaults, turned into a ``param.Parameterized`` class.
 
 The table is the single source of truth: the model validates against it, the
 dashboard generates its sliders and tooltips from it, and the README's
-parameter table is printed from it.
+parameter table is printed from it (:func:`readme_table`).
+
+Each parameter also has a *plausible* range (:data:`PLAUSIBLE`): what a real
+T810-class truck, loaded, could have.  It is what a design study samples,
+and is much narrower than the ``bounds`` the model accepts.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, replace
+from typing import Any, Iterable
 
+import numpy as np
 import param
 
 from . import _checks
@@ -22,6 +27,9 @@ __all__ = [
     "PRESETS",
     "TruckParameters",
     "NONLINEAR_PARAMETERS",
+    "PLAUSIBLE",
+    "plausible_ranges",
+    "readme_table",
 ]
 
 
@@ -30,7 +38,9 @@ class ParameterSpec:
     """Metadata of one truck parameter.
 
     ``lower_open`` marks a strictly positive quantity (a mass, an inertia or a
-    stiffness), whose lower bound itself is not allowed.
+    stiffness), whose lower bound itself is not allowed.  ``plausible`` is the
+    range a real T810-class truck could have (inside ``bounds``, around the
+    default) and ``plausible_why`` the one-sentence reason for it.
     """
 
     name: str
@@ -42,17 +52,40 @@ class ParameterSpec:
     bounds: tuple[float, float]
     lower_open: bool = False
     softbounds: tuple[float, float] | None = None
+    plausible: tuple[float, float] | None = None
+    plausible_why: str = ""
+
+    def __post_init__(self) -> None:
+        # a bad row fails at import, naming itself, rather than in a later study
+        if self.plausible is None:
+            return
+        lo, hi = self.plausible
+        low, high = self.bounds
+        above = lo > low if self.lower_open else lo >= low
+        if not (lo < hi and lo <= self.default <= hi and above and hi <= high):
+            raise ValueError(
+                f"{self.name}: plausible range {lo:g} .. {hi:g} {self.unit} must satisfy lo < hi, contain the default "
+                f"{self.default:g} and lie in the allowed {self.range_text()}"
+            )
 
     def range_text(self) -> str:
+        """The allowed range as text, e.g. '(0, 1e+08] N/m'."""
         lo, hi = self.bounds
         return _checks.interval(lo, hi, self.lower_open, False, self.unit)
+
+    def plausible_text(self) -> str:
+        """The plausible range as text, e.g. '250000 .. 650000 N/m' ('' when there is none)."""
+        if self.plausible is None:
+            return ""
+        lo, hi = self.plausible
+        return f"{lo:g} .. {hi:g} {self.unit}".rstrip()
 
 
 _P = ParameterSpec
 _POS = dict(lower_open=True)
 
-#: Every parameter of the model (README, "Parameters"), in the groups an engineer thinks in.
-PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
+# the table without its plausible ranges; PARAMETER_SPECS below merges PLAUSIBLE into it
+_TABLE: tuple[ParameterSpec, ...] = (
     # masses and inertias
     _P("m_ch", 5550.0, "kg", "m_ch", "chassis (sprung) mass, one side", "Masses and inertias", (0, 1e5), **_POS, softbounds=(500, 15000)),
     _P("I_ch", 19000.0, "kg·m²", "I_ch", "chassis pitch moment of inertia, one side", "Masses and inertias", (0, 1e6), **_POS, softbounds=(1000, 60000)),
@@ -110,6 +143,74 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
     _P("k_bs", 2e6, "N/m", "-", "bump-stop and rebound-stop stiffness", "Nonlinear", (0, 1e9), **_POS, softbounds=(2e5, 1e7)),
 )
 
+_WHEEL = "half a portal rigid axle (hub reductions, brakes) with its 14.00R20 wheel and tyre, ±20 %."
+_LEAF = ("rates of 16-leaf heavy-truck tandem springs, 0.25–0.65 MN/m: rear ride frequencies of about 1.7–2.4 Hz "
+         "on the about 1.8 t a rear spring carries loaded.")
+_TYRE_K = "radial stiffness of 14.00R20 / 1100R20 off-road tyres at their loaded inflation, about 0.8–1.6 MN/m."
+_TYRE_C = "2–10 % of critical for the wheel on its tyre, 2ζ·sqrt(k_t·m_w) ≈ 1.0–4.9 kN·s/m at the defaults."
+_MOUNT_K = ("heavy-truck cab suspensions, coil-over-damper to stiff rubber mounts: cab bounce about 2.6–4.5 Hz in "
+            "this model.")
+_MOUNT_C = "cab shock absorbers, about 15–55 % of critical per mount (half the 500 kg cab on 80 kN/m)."
+_STOP = "free travel of an off-road truck axle before its stop: the estimate ± 2–3 cm."
+
+#: Plausible range (lo, hi) and its reason, per parameter: what a real T810-class truck, loaded, could have.
+PLAUSIBLE: dict[str, tuple[float, float, str]] = {
+    "m_ch": (4440.0, 6660.0, "±20 % for the load state of a 15.5 t gross T810 (one side ≈ 7.75 t, 5.55 t of it sprung)."),
+    "I_ch": (12000.0, 28000.0, "m_ch·k² with the mass ±20 % and the radius of gyration k = 1.85 m ±10 % (payload spread)."),
+    "m_c": (400.0, 650.0, "half of a 0.8–1.3 t Renault D-range class cab with its equipment."),
+    "I_c": (200.0, 500.0, "m_c·k² with k ≈ 0.7–0.9 m for a cab about 1.6–2 m long."),
+    "m_s": (75.0, 130.0, "a 55–105 kg driver (5th to 95th percentile) plus the seat's sprung part of about 20–25 kg."),
+    "m_w1": (440.0, 660.0, _WHEEL),
+    "m_w2": (440.0, 660.0, _WHEEL),
+    "m_w3": (440.0, 660.0, _WHEEL),
+    "m_Ls": (0.0, 300.0, "0 is the paper's massless beam; a 16-leaf tandem spring with its trunnion seat weighs up to about 300 kg a side."),
+    "I_Ls": (4.0, 50.0, "m·L²/12 of a 50–250 kg spring pack 1.0–1.6 m long (l_Ls = 0.45–0.8 m)."),
+    "k_s1": (140e3, 300e3, "front coil-spring rates giving a 1.1–1.5 Hz front ride frequency on the ≈ 2.5 t a side of loaded front sprung load."),
+    "c_s1": (6e3, 18e3, "telescopic truck dampers, about 13–40 % of critical for the front sprung mass on its spring."),
+    "k_s2": (250e3, 650e3, _LEAF),
+    "k_s3": (250e3, 650e3, _LEAF),
+    "c_s2": (4e3, 15e3, "about 8–30 % of critical per rear axle: interleaf friction does part of the work, so rear dampers are lighter."),
+    "c_s3": (4e3, 15e3, "about 8–30 % of critical per rear axle: interleaf friction does part of the work, so rear dampers are lighter."),
+    "k_Ls": (250e3, 650e3, _LEAF),
+    "c_Ls": (1e3, 8e3, "equivalent viscous damping of the leaves' interleaf friction, about 2–15 % of critical at each beam end."),
+    "c_piv": (0.0, 2e4, "from a free, greased pin (0) to a dry, tight trunnion bushing (20 kN·m·s/rad, linearized friction)."),
+    "k_p": (2e7, 2e8, "trunnion bracket and frame: tens to hundreds of times the spring rates, so the pivot bounce stays far above the ride band."),
+    "c_p": (1e3, 3e4, "structural and bushing damping of the link, about 1–20 % of critical for a 100 kg pivot body."),
+    "k_t1": (0.8e6, 1.6e6, _TYRE_K),
+    "k_t2": (0.8e6, 1.6e6, _TYRE_K),
+    "k_t3": (0.8e6, 1.6e6, _TYRE_K),
+    "c_t1": (1e3, 5e3, _TYRE_C),
+    "c_t2": (1e3, 5e3, _TYRE_C),
+    "c_t3": (1e3, 5e3, _TYRE_C),
+    "k_c1": (40e3, 150e3, _MOUNT_K),
+    "k_c2": (40e3, 150e3, _MOUNT_K),
+    "c_c1": (1.3e3, 5e3, _MOUNT_C),
+    "c_c2": (1.3e3, 5e3, _MOUNT_C),
+    "k_seat": (6e3, 15e3, "seat suspensions are tuned to 1.2–2 Hz: k = m_s·(2πf)² with m_s = 100 kg."),
+    "c_seat": (450.0, 1200.0, "seat dampers, about 20–55 % of critical for 100 kg at 1.7 Hz."),
+    "s_ch": (2.3, 2.9, "the loaded centre of gravity moves ±0.3 m with where the payload sits on the bed."),
+    "s_2": (3.34, 3.69, "the 3,540 + 1,200 mm wheelbase fixes the bogie centre s_p = 4.14 m; s_2 = s_p − l_Ls for a beam half-length l_Ls of 0.45–0.8 m."),
+    "s_3": (4.59, 4.94, "s_3 = s_p + l_Ls about the fixed bogie centre s_p = 4.14 m, l_Ls = 0.45–0.8 m (always behind s_2's range)."),
+    "s_c": (-0.05, 0.25, "the forward-control cab sits over the front axle; its centre of gravity ±15 cm with sleeper and equipment."),
+    "s_cm1": (-0.75, -0.45, "front cab mounts under the front of the cab, ±15 cm about the estimate."),
+    "s_cm2": (0.75, 1.05, "rear cab mounts under the back wall of the cab, ±15 cm about the estimate."),
+    "s_seat": (0.15, 0.45, "the seat's fore-aft slide travel plus the uncertainty of its position in the cab, ±15 cm."),
+    "F_f": (1e3, 3.5e3, "interleaf friction of multi-leaf springs, about 5–15 % of the static load on the spring (Fancher et al. 1980)."),
+    "beta_f": (0.0015, 0.006, "a few millimetres of deflection over which the friction force builds up: half to twice the estimate."),
+    "T_piv": (100.0, 400.0, "T = μ·N·r with μ = 0.05–0.2 (greased to dry bushing) on a 45 mm trunnion radius under 45 kN."),
+    "th_piv": (0.0003, 0.003, "bushing compliance before the pivot slips: a fraction of a milliradian to a few milliradians."),
+    "gap_c": (0.06, 0.11, _STOP),
+    "gap_r": (0.07, 0.13, _STOP),
+    "k_bs": (1e6, 4e6, "rubber bump and rebound stops, linearized: 2.5–10 times the suspension spring rates."),
+}
+
+if set(PLAUSIBLE) != {spec.name for spec in _TABLE}:
+    raise ValueError(f"PLAUSIBLE and the parameter table differ in {sorted(set(PLAUSIBLE) ^ {spec.name for spec in _TABLE})}")
+#: Every parameter of the model (README, "Parameters"), in the groups an engineer thinks in.
+PARAMETER_SPECS: tuple[ParameterSpec, ...] = tuple(
+    replace(spec, plausible=PLAUSIBLE[spec.name][:2], plausible_why=PLAUSIBLE[spec.name][2]) for spec in _TABLE
+)
+
 #: Parameters only the nonlinear elements use (the linear matrices never read them).
 NONLINEAR_PARAMETERS: tuple[str, ...] = ("F_f", "beta_f", "T_piv", "th_piv", "gap_c", "gap_r", "k_bs")
 
@@ -117,6 +218,42 @@ SPECS_BY_NAME: dict[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER
 
 #: Control groups in the order the dashboard shows them.
 GROUPS: tuple[str, ...] = tuple(dict.fromkeys(spec.group for spec in PARAMETER_SPECS))
+
+
+def plausible_ranges(names: Iterable[str] | None = None) -> dict[str, tuple[float, float]]:
+    """The plausible range (lo, hi) of each parameter, in table order.
+
+    Parameters
+    ----------
+    names : iterable of str, optional
+        Parameters to return (all by default), in the order given.
+
+    Returns
+    -------
+    dict of str to (float, float)
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    """
+    if names is None:
+        names = SPECS_BY_NAME
+    names = list(names)
+    unknown = [n for n in names if n not in SPECS_BY_NAME]
+    if unknown:
+        raise ValueError(f"unknown truck parameter(s) {unknown}; known: {', '.join(SPECS_BY_NAME)}")
+    return {n: tuple(SPECS_BY_NAME[n].plausible) for n in names}
+
+
+def readme_table() -> str:
+    """The README's parameter table (Markdown), one row per spec: the README is checked against it."""
+    lines = ["| name | value | unit | paper | meaning | allowed | plausible | why plausible |", "|---|---|---|---|---|---|---|---|"]
+    for spec in PARAMETER_SPECS:
+        cells = (f"`{spec.name}`", f"{spec.default:g}", spec.unit, spec.symbol, spec.doc, spec.range_text(),
+                 spec.plausible_text(), spec.plausible_why)
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def _check_value(spec: ParameterSpec, value: Any) -> float:
@@ -128,21 +265,44 @@ def _check_value(spec: ParameterSpec, value: Any) -> float:
         raise ValueError(f"{err} ({spec.doc})") from None
 
 
+# Combinations the models cannot represent: (condition that must hold, message).  The
+# conditions are numpy expressions, so one table checks one design or a whole batch.
+_CROSS_CHECKS = (
+    (lambda v, variant: v["s_3"] > v["s_2"],
+     lambda v: f"s_3 must be greater than s_2 (axle 3 behind axle 2); got s_2 = {v['s_2']:g} m, s_3 = {v['s_3']:g} m"),
+    (lambda v, variant: v["s_2"] > 0,
+     lambda v: f"s_2 must be > 0 m (behind the front axle); got {v['s_2']:g} m"),
+    (lambda v, variant: np.abs(v["s_cm2"] - v["s_cm1"]) >= 1e-3,
+     lambda v: f"the cabin mounts s_cm1 and s_cm2 must be at least 1 mm apart; got s_cm1 = {v['s_cm1']:g} m, s_cm2 = {v['s_cm2']:g} m"),
+    (lambda v, variant: (variant != "10dof") | (v["m_Ls"] > 0),
+     lambda v: f"m_Ls must be > 0 kg for 10dof (the pivot body needs mass; allowed (0, 10000] kg); got {v['m_Ls']:g} kg"),
+)
+
+
 def check_values(values: dict[str, float], variant: str | None = None) -> None:
     """Validate a full ``{name: value}`` set, alone and in combination; ``ValueError`` names the culprit."""
     for spec in PARAMETER_SPECS:
         _check_value(spec, values[spec.name])
-    v = values
-    if not v["s_3"] > v["s_2"]:
-        raise ValueError(f"s_3 must be greater than s_2 (axle 3 behind axle 2); got s_2 = {v['s_2']:g} m, s_3 = {v['s_3']:g} m")
-    if not v["s_2"] > 0:
-        raise ValueError(f"s_2 must be > 0 m (behind the front axle); got {v['s_2']:g} m")
-    if abs(v["s_cm2"] - v["s_cm1"]) < 1e-3:
-        raise ValueError(
-            f"the cabin mounts s_cm1 and s_cm2 must be at least 1 mm apart; got s_cm1 = {v['s_cm1']:g} m, s_cm2 = {v['s_cm2']:g} m"
-        )
-    if variant == "10dof" and not v["m_Ls"] > 0:
-        raise ValueError(f"m_Ls must be > 0 kg for 10dof (the pivot body needs mass; allowed (0, 10000] kg); got {v['m_Ls']:g} kg")
+    for holds, message in _CROSS_CHECKS:
+        if not holds(values, variant):
+            raise ValueError(message(values))
+
+
+def check_design_values(values: dict[str, np.ndarray], variant: str | None = None) -> None:
+    """:func:`check_values` for N designs at once (arrays (N,)); the message starts with the first bad design's index."""
+    bad = np.zeros(np.shape(values[PARAMETER_SPECS[0].name]), dtype=bool)
+    for spec in PARAMETER_SPECS:
+        lo, hi = spec.bounds
+        v = np.asarray(values[spec.name], dtype=float)
+        bad |= ~(((v > lo) if spec.lower_open else (v >= lo)) & (v <= hi))  # NaN is bad
+    for holds, _ in _CROSS_CHECKS:
+        bad |= ~np.asarray(holds(values, variant), dtype=bool)
+    if np.any(bad):
+        first = int(np.flatnonzero(bad)[0])
+        try:
+            check_values({name: float(np.asarray(col)[first]) for name, col in values.items()}, variant)
+        except ValueError as err:
+            raise ValueError(f"design {first}: {err}") from None
 
 
 class _SpecNumber(param.Number):

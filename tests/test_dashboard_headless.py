@@ -132,6 +132,41 @@ def test_mode_selection_drives_schematic_state(app):
     assert app.state.schematic_variant == "B"
 
 
+def mac_cells_by_index(view) -> dict[tuple[int, int], float]:
+    """The heatmap's cells as {(mode of A, mode of B): MAC}, 0-based, read from the factors' mode numbers."""
+    data = view.mac_source.data
+    return {(int(a.split(" ")[0]) - 1, int(b.split(" ")[0]) - 1): m for a, b, m in zip(data["a"], data["b"], data["mac"])}
+
+
+def test_modes_mac_heatmap_matches_model(app):
+    """The MAC heatmap holds n_a × n_b cells, each mac_matrix of the two sides' modes; one figure, updated in place."""
+    from model.modal import mac_matrix
+    from model.variants import COMMON_DOFS
+
+    view = show(app, app.modes)
+    fig = view.mac_figure
+    assert fig.name == "mac" and fig.title.text == "MAC: mode shapes of A vs B on their common DOFs"
+    p = TruckParameters()
+    for variant_b, n_b in (("9dof", 9), ("9dof-paper", 8)):  # 9dof-paper: its rigid pitch mode left out
+        app.state.variant_b = variant_b
+        mac = mac_matrix(build_model(p, "8dof").modes(), build_model(p, variant_b).modes(), COMMON_DOFS)
+        cells = mac_cells_by_index(view)
+        assert mac.matrix.shape == (8, n_b) and len(view.mac_source.data["mac"]) == 8 * n_b == len(cells)
+        for (i, j), value in cells.items():
+            assert value == pytest.approx(mac.matrix[i, j], abs=1e-12)
+        assert list(fig.x_range.factors) == [f"{j + 1} {lab} · {f:.2f} Hz" for j, (lab, f) in enumerate(zip(mac.labels_b, mac.frequency_b_hz))]
+        assert list(fig.y_range.factors)[::-1][0].startswith("1 ") and len(fig.y_range.factors) == 8
+        assert view.mac_source.data["text"][0] == f"{view.mac_source.data['mac'][0]:.2f}"
+        assert fig.xaxis.axis_label.startswith(f"B {variant_b}")
+    # the same variant on both sides: on all its DOFs, the identity (M-orthogonal undamped modes)
+    app.state.apply_comparison("9dof: linear vs nonlinear")
+    assert view.mac_figure is fig
+    cells = mac_cells_by_index(view)
+    assert len(cells) == 81
+    identity = np.array([[cells[(i, j)] for j in range(9)] for i in range(9)])
+    np.testing.assert_allclose(identity, np.eye(9), atol=1e-9)
+
+
 def test_reset_and_presets(app):
     """A preset loads its values into the state, the model and the sliders; reset restores the defaults."""
     app.state.preset = "T810 empty (estimate)"
