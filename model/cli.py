@@ -1,4 +1,4 @@
-"""Command line: ``python -m model simulate ...`` and ``python -m model modes ...``."""
+"""Command line: ``python -m model simulate ...``, ``python -m model modes ...`` and ``python -m model study spec.toml --out results.parquet``."""
 
 from __future__ import annotations
 
@@ -58,6 +58,14 @@ def _parser() -> argparse.ArgumentParser:
 
     modes = sub.add_parser("modes", parents=[common], help="print the mode table")
     modes.add_argument("--undamped", action="store_true", help="also list undamped natural frequencies")
+
+    study = sub.add_parser("study", help="run a design study (a TOML spec) and write its table (Parquet or CSV)")
+    study.add_argument("spec", help="study file, e.g. examples/study_beam.toml")
+    study.add_argument("--out", required=True, help="results file: .parquet, or .csv (+ a .json with the study and analysis)")
+    where = study.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on this Dask scheduler (tcp://host:8786)")
+    where.add_argument("--workers", type=int, metavar="N", help="run the chunks on a local Dask cluster of N workers")
+    study.add_argument("--chunk-size", type=int, default=2000, help="designs per chunk (default 2000)")
     return parser
 
 
@@ -122,11 +130,29 @@ def _modes(args) -> int:
     return 0
 
 
+def _study(args) -> int:
+    from .study import load_study, run_study, write_results
+
+    study = load_study(args.spec)
+    if args.workers is not None and not 1 <= args.workers <= 512:
+        raise ValueError(f"--workers must be in [1, 512]; got {args.workers}")
+    done = run_study(study, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
+                     progress=lambda k, n: print(f"\rchunk {k}/{n}", end="", file=sys.stderr, flush=True))
+    print(file=sys.stderr)
+    write_results(done, args.out)
+    rows, failed = len(done.results), int((done.results["error"] != "").sum())
+    print(f"{rows} rows ({study.method}, {len(study.variants)} variant(s)) written to {args.out}; {failed} designs not evaluated")
+    if done.summary is not None:
+        print(done.summary.to_string(index=False, max_rows=40))
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (2 and a message for bad input)."""
     args = _parser().parse_args(argv)
+    commands = {"simulate": _simulate, "modes": _modes, "study": _study}
     try:
-        return _simulate(args) if args.command == "simulate" else _modes(args)
+        return commands[args.command](args)
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -1,0 +1,306 @@
+"""Design metrics: ride, tire loads and road, modes, for many designs at once.
+
+:func:`design_metrics` evaluates N parameter sets of one variant in one pass:
+the random-road metrics from the frequency domain (:mod:`model.batch_spectral`,
+the quadrature of :func:`model.random_road_response`), the modal metrics from
+one batched eigen-decomposition.  Every metric is described in :data:`METRICS`
+(unit, which way is better, what it means and where its formula holds).
+
+Conventions (README, "Design studies"):
+
+* Seat: a_w and a_wf are the Wk- and Wf-weighted r.m.s. of a_z_s (ISO 2631-1);
+  VDV = a_w·(3T)^¼ and MSDV = a_wf·√T for a Gaussian stationary ride of
+  ``duration_h`` hours.
+* Suspension travel: the wheel's rise towards the chassis above it (+ =
+  compression), where the bump stops sit (gap_c in compression, gap_r in
+  rebound).  ``stop_probability`` is the largest over the axles of
+  P(d > gap_c) + P(d < −gap_r) for the Gaussian travel.
+* Tire loads: DLC_i = σ_i/S_i.  Fourth-power road stress factor
+  Φ_i = E[(F_i/S_i)⁴] = 1 + 6·DLC_i² + 3·DLC_i⁴, exact for a Gaussian dynamic
+  load (E[x⁴] = 3σ⁴) of a tire that never leaves the ground (Cebon 1989); with
+  lift-off (DLC near 1/3 and above) the true load is not Gaussian and Φ is only
+  indicative.  ``road_stress`` = Σ_i E[F_i⁴] / Σ_i S_i⁴ (the dynamic increase
+  of the truck's fourth-power road wear); ``rear_wear`` = (E[F_2⁴] + E[F_3⁴]) /
+  (2·S̄⁴), S̄ the mean rear static load: 1 for an equally shared, static tandem,
+  so it also counts the static imbalance that the walking beam removes.
+* Load sharing: LSC_i = 2·F̄_i/(F̄_2 + F̄_3) over the rear axles, with F̄ the
+  static load (``lsc_static``) or the r.m.s. of the total load √(S² + σ²)
+  (``lsc_dynamic``); the value reported is the larger axle's, 1 = perfect.
+* Lift-off margin min_i (1 − 3·DLC_i): > 0 keeps every tire on the ground
+  99.87 % of the time.  ``v_max`` is the fastest speed of ``limit_speeds`` with
+  a_w below ``comfort_threshold`` and a positive margin (:func:`model.max_safe_speed`).
+* Modes (f = |λ|/2π, ζ = −Re λ/|λ|, as the Modes tab): ``bounce`` and ``pitch``
+  are the chassis's two modes (the largest kinetic-energy share in z_ch + th_ch),
+  bounce the one with more z_ch than the other;
+  ``walk`` the mode with the largest share in wheels 2 and 3 moving in
+  anti-phase (the beam's walk; with independent axles the axles' anti-phase
+  hop), ``hop`` in phase.  A half-truck has no axle roll, so a full truck's
+  tramp appears here as this in-phase rear hop.
+* Road-friendly suspension after EU 96/53/EC Annex II: the sprung mass above
+  the drive-axle group, in free transient vertical vibration, at most 2.0 Hz
+  and damped at least 20 % of critical.  The Annex III test drops or releases
+  the loaded chassis over the group and measures frequency and logarithmic
+  decrement.  Virtually: the linear transient is a sum of modes, and the one the
+  measurement sees is the mode that moves the chassis point above the tandem
+  centre s_p most per unit of kinetic energy; ``f_rf`` is its damped frequency
+  Im λ/2π (what a free vibration shows) and ``zeta_rf`` its damping ratio.
+
+Pure numerics: numpy, scipy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+from scipy.special import ndtr
+
+from .batch import DesignBatch, design_values
+from .batch_spectral import batch_road_sigma
+from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
+from .roughness import road_class as canonical_class
+from .sweep import DEFAULT_COMFORT_THRESHOLD, max_safe_speed
+
+__all__ = ["Metric", "METRICS", "METRIC_GROUPS", "design_metrics", "ROAD_FRIENDLY_MAX_HZ", "ROAD_FRIENDLY_MIN_ZETA"]
+
+#: EU 96/53/EC Annex II: the road-friendly suspension's limits.
+ROAD_FRIENDLY_MAX_HZ = 2.0
+ROAD_FRIENDLY_MIN_ZETA = 0.20
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One design metric: ``sense`` is "min" (smaller is better), "max", or "" (descriptive)."""
+
+    name: str
+    unit: str
+    label: str
+    sense: str
+    group: str
+
+    def better(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Where b is better than a (False for a descriptive metric)."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        if self.sense == "min":
+            return b < a
+        if self.sense == "max":
+            return b > a
+        return np.zeros(np.broadcast(a, b).shape, dtype=bool)
+
+
+_M = Metric
+METRICS: dict[str, Metric] = {m.name: m for m in (
+    _M("a_w", "m/s²", "seat a_w (Wk r.m.s.)", "min", "ride"),
+    _M("vdv", "m/s^1.75", "seat VDV over the duration", "min", "ride"),
+    _M("a_wf", "m/s²", "seat a_wf (Wf r.m.s., motion sickness)", "min", "ride"),
+    _M("msdv", "m/s^1.5", "seat MSDV over the duration", "min", "ride"),
+    _M("pitch_rms", "rad", "chassis pitch r.m.s.", "min", "ride"),
+    _M("travel_rms", "m", "largest suspension travel r.m.s.", "min", "ride"),
+    _M("stop_probability", "-", "probability of reaching a bump or rebound stop (worst axle)", "min", "ride"),
+    _M("dlc1", "-", "DLC axle 1", "min", "tire loads and road"),
+    _M("dlc2", "-", "DLC axle 2", "min", "tire loads and road"),
+    _M("dlc3", "-", "DLC axle 3", "min", "tire loads and road"),
+    _M("dlc_max", "-", "worst DLC", "min", "tire loads and road"),
+    _M("lsc_static", "-", "rear load-sharing coefficient, static (larger axle)", "min", "tire loads and road"),
+    _M("lsc_dynamic", "-", "rear load-sharing coefficient, r.m.s. load (larger axle)", "min", "tire loads and road"),
+    _M("phi_max", "-", "fourth-power road stress factor, worst axle", "min", "tire loads and road"),
+    _M("road_stress", "-", "fourth-power road wear over static", "min", "tire loads and road"),
+    _M("rear_wear", "-", "tandem fourth-power wear over an equal static tandem", "min", "tire loads and road"),
+    _M("liftoff_margin", "-", "lift-off margin min(1 − 3·DLC)", "max", "tire loads and road"),
+    _M("v_max", "m/s", "fastest acceptable speed (comfort and lift-off)", "max", "tire loads and road"),
+    _M("f_bounce", "Hz", "chassis bounce frequency", "", "modes"),
+    _M("zeta_bounce", "-", "chassis bounce damping ratio", "max", "modes"),
+    _M("f_pitch", "Hz", "chassis pitch frequency", "", "modes"),
+    _M("zeta_pitch", "-", "chassis pitch damping ratio", "max", "modes"),
+    _M("f_walk", "Hz", "rear walk frequency (wheels 2, 3 in anti-phase)", "", "modes"),
+    _M("zeta_walk", "-", "rear walk damping ratio", "max", "modes"),
+    _M("f_hop", "Hz", "rear hop frequency (wheels 2, 3 in phase)", "", "modes"),
+    _M("zeta_hop", "-", "rear hop damping ratio", "max", "modes"),
+    _M("zeta_min", "-", "smallest damping ratio of any mode", "max", "modes"),
+    _M("f_rf", "Hz", "sprung mass over the tandem, damped frequency (EU 96/53 virtual test)", "min", "modes"),
+    _M("zeta_rf", "-", "sprung mass over the tandem, damping ratio (EU 96/53 virtual test)", "max", "modes"),
+    _M("road_friendly", "-", "1 if road-friendly after EU 96/53/EC Annex II, else 0", "max", "modes"),
+)}
+
+#: Metric names by group, in table order.
+METRIC_GROUPS: dict[str, tuple[str, ...]] = {}
+for _m in METRICS.values():
+    METRIC_GROUPS[_m.group] = METRIC_GROUPS.get(_m.group, ()) + (_m.name,)
+del _m
+
+_MODAL = frozenset(METRIC_GROUPS["modes"])
+
+
+def design_metrics(
+    designs: Mapping[str, Sequence[float]],
+    variant: str = "9dof",
+    *,
+    base=None,
+    metrics: Sequence[str] | None = None,
+    road_class: str = "C",
+    speed: float = 15.0,
+    n_min: float = ISO8608_N_MIN,
+    n_max: float = ISO8608_N_MAX,
+    n_points: int = 2000,
+    duration_h: float = 8.0,
+    limit_speeds: Sequence[float] | None = None,
+    comfort_threshold: float = DEFAULT_COMFORT_THRESHOLD,
+) -> dict[str, np.ndarray]:
+    """Metrics of N designs of one variant on a random ISO 8608 road.
+
+    Parameters
+    ----------
+    designs : mapping name → array_like (N,)
+        The parameters that vary; the others come from ``base``.
+    variant : str
+        ``"8dof"``, ``"9dof"`` or ``"10dof"``.
+    base : TruckParameters or mapping, optional
+        Default: the T810 loaded estimate.
+    metrics : sequence of str, optional
+        Names from :data:`METRICS` (default: all but ``v_max`` unless
+        ``limit_speeds`` is given).
+    road_class, speed, n_min, n_max, n_points :
+        As :func:`model.random_road_response` (class letter, m/s, cycles/m).
+    duration_h : float
+        Exposure for VDV and MSDV, hours.
+    limit_speeds : sequence of float, optional
+        Strictly increasing speeds (m/s) over which ``v_max`` is found.
+    comfort_threshold : float
+        a_w limit of ``v_max``, m/s².
+
+    Returns
+    -------
+    dict name → ndarray (N,)
+        NaN where a design could not be evaluated (an undamped mode in the
+        road band: infinite variance); ``"error"`` then holds the reason per
+        design ("" where fine).
+
+    Raises
+    ------
+    ValueError
+        For an unknown metric, a bad setting, or an invalid design (its index,
+        the parameter and its allowed range).
+    """
+    names = _metric_names(metrics, limit_speeds)
+    if not duration_h > 0:
+        raise ValueError(f"duration_h must be > 0 h; got {duration_h!r}")
+    batch = DesignBatch(design_values(designs, base), variant)
+    out: dict[str, np.ndarray] = {}
+    errors = np.full(batch.size, "", dtype=object)
+    if any(n not in _MODAL for n in names):
+        _road_metrics(batch, canonical_class(road_class), float(speed), n_min, n_max, n_points, duration_h, out, errors)
+        if "v_max" in names:
+            out["v_max"] = _speed_limit(batch, canonical_class(road_class), limit_speeds, n_min, n_max, n_points, comfort_threshold)
+    if any(n in _MODAL for n in names):
+        out.update(modal_metrics(batch))
+    result = {n: out[n] for n in names}
+    result["error"] = errors
+    return result
+
+
+def _metric_names(metrics, limit_speeds) -> list[str]:
+    if metrics is None:
+        return [n for n in METRICS if n != "v_max" or limit_speeds is not None]
+    names = list(dict.fromkeys(metrics))
+    unknown = [n for n in names if n not in METRICS]
+    if unknown:
+        raise ValueError(f"unknown metric(s) {unknown}; known: {', '.join(METRICS)}")
+    if "v_max" in names and limit_speeds is None:
+        raise ValueError("the metric v_max needs limit_speeds (the speeds to search, m/s)")
+    return names
+
+
+_TRAVEL = {f"travel{i}": (f"z_w{i}", f"z_ch_a{i}") for i in (1, 2, 3)}
+
+
+def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, errors) -> None:
+    spectra = batch_road_sigma(batch, cls, [speed], n_min, n_max, n_points, outputs=["th_ch"], differences=_TRAVEL)
+    for d, why in spectra.reason.items():
+        errors[d] = why
+    rms = {name: spectra.rms(name)[:, 0] for name in spectra.channels}
+    T = duration_h * 3600.0
+    out["a_w"], out["a_wf"] = rms["Wk·a_z_s"], rms["Wf·a_z_s"]
+    out["vdv"], out["msdv"] = out["a_w"] * (3.0 * T) ** 0.25, out["a_wf"] * np.sqrt(T)
+    out["pitch_rms"] = rms["th_ch"]
+    travel = np.column_stack([rms[f"travel{i}"] for i in (1, 2, 3)])
+    out["travel_rms"] = travel.max(axis=1)
+    gap_c, gap_r = batch.values["gap_c"][:, None], batch.values["gap_r"][:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p_stop = ndtr(-gap_c / travel) + ndtr(-gap_r / travel)
+    out["stop_probability"] = np.where(np.isnan(travel).any(axis=1), np.nan, np.nan_to_num(p_stop, nan=0.0).max(axis=1))
+    S = batch.static_tire_loads
+    sigma = np.column_stack([rms[f"F_t{i}"] for i in (1, 2, 3)])
+    dlc = sigma / S
+    for i in range(3):
+        out[f"dlc{i + 1}"] = dlc[:, i]
+    out["dlc_max"] = dlc.max(axis=1)
+    mean_rear = 0.5 * (S[:, 1] + S[:, 2])
+    out["lsc_static"] = np.maximum(S[:, 1], S[:, 2]) / mean_rear
+    total_rms = np.sqrt(S**2 + sigma**2)
+    out["lsc_dynamic"] = np.maximum(total_rms[:, 1], total_rms[:, 2]) / (0.5 * (total_rms[:, 1] + total_rms[:, 2]))
+    phi = 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4
+    out["phi_max"] = phi.max(axis=1)
+    out["road_stress"] = np.sum(S**4 * phi, axis=1) / np.sum(S**4, axis=1)
+    out["rear_wear"] = (S[:, 1] ** 4 * phi[:, 1] + S[:, 2] ** 4 * phi[:, 2]) / (2.0 * mean_rear**4)
+    out["liftoff_margin"] = (1.0 - 3.0 * dlc).min(axis=1)
+
+
+def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold) -> np.ndarray:
+    v = np.asarray(speeds, dtype=float)
+    if v.ndim != 1 or v.size < 2 or not np.all(np.diff(v) > 0) or not v[0] > 0:
+        raise ValueError(f"limit_speeds must be at least two strictly increasing speeds > 0 m/s; got {speeds!r}")
+    spectra = batch_road_sigma(batch, cls, v, n_min, n_max, n_points)
+    a_w = spectra.rms("Wk·a_z_s")
+    margin = 1.0 - 3.0 * (np.stack([spectra.rms(f"F_t{i}") for i in (1, 2, 3)], axis=-1) / batch.static_tire_loads[:, None, :]).max(axis=-1)
+    limit = np.full(batch.size, np.nan)
+    for d in range(batch.size):
+        if d not in spectra.reason:
+            found = max_safe_speed(v, a_w[d], margin[d], threshold).speed
+            limit[d] = np.nan if found is None else found
+    return limit
+
+
+def modal_metrics(batch: DesignBatch) -> dict[str, np.ndarray]:
+    """The named modes' frequencies and damping, ζ_min, and the EU 96/53 road-friendly check, (N,) each.
+
+    Bounce and pitch are the two modes with the largest kinetic-energy share in
+    the chassis (z_ch + th_ch); bounce is the one with the larger z_ch part.
+    Walk and hop are the modes with the largest share in wheels 2 and 3, in
+    anti-phase and in phase.
+    """
+    n = len(batch.dofs)
+    dof = {name: i for i, name in enumerate(batch.dofs)}
+    lam = batch.eigen.values
+    shapes = batch.eigen.vectors[:, :n, :]  # displacement part of every mode
+    energy = np.abs(np.conj(shapes) * np.einsum("dij,djk->dik", batch.matrices.M, shapes))  # (N, n, modes)
+    share = energy / energy.sum(axis=1, keepdims=True)
+    osc = lam.imag > 1e-9 * np.abs(lam).max(axis=1, keepdims=True)
+    f_n, zeta = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+    rows = np.arange(batch.size)
+
+    def pick(score):
+        k = np.argmax(np.where(osc, score, -np.inf), axis=1)
+        return f_n[rows, k], zeta[rows, k], k
+
+    # the chassis's two modes carry the most chassis energy; bounce is the one that is more z_ch than th_ch
+    chassis = share[:, dof["z_ch"]] + share[:, dof["th_ch"]]
+    ranked = np.argsort(np.where(osc, -chassis, np.inf), axis=1)[:, :2]
+    ratio = np.take_along_axis(share[:, dof["z_ch"]] / np.maximum(chassis, 1e-300), ranked, axis=1)
+    bounce = np.where(ratio[:, 0] >= ratio[:, 1], ranked[:, 0], ranked[:, 1])
+    pitch = np.where(ratio[:, 0] >= ratio[:, 1], ranked[:, 1], ranked[:, 0])
+    out: dict[str, np.ndarray] = {}
+    for name, k in (("bounce", bounce), ("pitch", pitch)):
+        out[f"f_{name}"], out[f"zeta_{name}"] = f_n[rows, k], zeta[rows, k]
+    rear = share[:, dof["z_w2"]] + share[:, dof["z_w3"]]
+    in_phase = (shapes[:, dof["z_w2"]] * np.conj(shapes[:, dof["z_w3"]])).real > 0
+    out["f_walk"], out["zeta_walk"], _ = pick(np.where(in_phase, -np.inf, rear))
+    out["f_hop"], out["zeta_hop"], _ = pick(np.where(in_phase, rear, -np.inf))
+    out["zeta_min"] = np.min(np.where(osc, zeta, np.inf), axis=1)
+    # the chassis point above the tandem centre, per unit of the mode's kinetic energy
+    lever = batch.values["s_ch"] - 0.5 * (batch.values["s_2"] + batch.values["s_3"])
+    z_p = shapes[:, dof["z_ch"]] + lever[:, None] * shapes[:, dof["th_ch"]]
+    _, out["zeta_rf"], k = pick(np.abs(z_p) ** 2 / energy.sum(axis=1))
+    out["f_rf"] = lam[rows, k].imag / (2 * np.pi)
+    out["road_friendly"] = ((out["f_rf"] <= ROAD_FRIENDLY_MAX_HZ) & (out["zeta_rf"] >= ROAD_FRIENDLY_MIN_ZETA)).astype(float)
+    return out

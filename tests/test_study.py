@@ -1,0 +1,168 @@
+"""Design studies (model.study): designs, analyses against independent computations, Dask, the CLI."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from model import TruckParameters
+from model.metrics import design_metrics
+from model.parameters import PARAMETER_SPECS, SPECS_BY_NAME
+from model.study import Study, StudyParameter, evaluate_designs, load_study, pareto_front, run_study
+
+# every mass, inertia, stiffness and damping: a_w, DLC and the frequencies are homogeneous of degree 0 in them
+SCALED = [s.name for s in PARAMETER_SPECS if s.unit in ("kg", "kg·m²", "N/m", "N·s/m", "N·m·s/rad") and s.name not in ("m_Ls", "k_p", "c_p", "c_piv", "k_bs")]
+
+
+def test_grid_designs_are_the_full_factorial_of_the_ranges():
+    study = Study([StudyParameter("l_Ls", 0.5, 0.7, n=3), StudyParameter("c_piv", n=4)], variants=("9dof",))
+    designs = study.designs()
+    lo, hi = SPECS_BY_NAME["c_piv"].plausible
+    assert len(designs) == 12
+    np.testing.assert_allclose(np.unique(designs["l_Ls"]), [0.5, 0.6, 0.7])
+    np.testing.assert_allclose(np.unique(designs["c_piv"]), np.linspace(lo, hi, 4))
+    # parameter 1 is the slow index (a map reshapes to (n1, n2))
+    np.testing.assert_allclose(designs["l_Ls"].to_numpy().reshape(3, 4)[:, 0], [0.5, 0.6, 0.7])
+
+
+def test_beam_length_moves_the_rear_axles_about_the_pivot():
+    study = Study([StudyParameter("l_Ls", 0.5, 0.7, n=3)], variants=("9dof",), metrics=("a_w", "dlc2"))
+    results = run_study(study).results
+    p = TruckParameters()
+    for l_Ls, a_w in zip(results["l_Ls"], results["a_w"]):
+        direct = design_metrics({"s_2": [p.s_p - l_Ls], "s_3": [p.s_p + l_Ls]}, "9dof", metrics=["a_w"])
+        assert a_w == direct["a_w"][0]
+
+
+def test_elasticities_sum_to_zero_for_scale_free_metrics():
+    """Scaling every mass, stiffness and damping by λ leaves accelerations and DLC unchanged (Euler: Σ ε = 0),
+    and scales the tire forces by λ; frequencies depend on k/m only."""
+    study = Study([StudyParameter(n) for n in SCALED], method="local", variants=("8dof", "9dof"),
+                  metrics=("a_w", "dlc_max", "f_bounce", "liftoff_margin"), rel_step=1e-4)
+    table = run_study(study).summary
+    for (variant, metric), rows in table.groupby(["variant", "metric"]):
+        total = rows["elasticity"].sum()
+        scale = rows["elasticity"].abs().sum()
+        assert abs(total) < 1e-5 * max(scale, 1.0), (variant, metric, total, scale)
+    # a parameter the 8dof does not have has no effect on it
+    study = Study([StudyParameter("k_Ls"), StudyParameter("m_ch")], method="local", variants=("8dof",), metrics=("a_w",))
+    rows = run_study(study).summary.set_index("parameter")
+    assert rows.loc["k_Ls", "elasticity"] == 0.0 and rows.loc["m_ch", "elasticity"] != 0.0
+
+
+def test_zero_default_parameter_gets_a_range_sensitivity():
+    study = Study([StudyParameter("c_piv")], method="local", variants=("9dof",), metrics=("dlc2",))
+    row = run_study(study).summary.iloc[0]
+    assert row["kind"] == "per range" and np.isnan(row["elasticity"]) and row["per_range"] < 0  # pivot damping lowers DLC
+
+
+def test_sobol_indices_find_the_only_parameter_that_matters():
+    """8dof: k_Ls and c_piv (beam only) cannot matter; m_ch carries all the variance of a_w."""
+    study = Study([StudyParameter("k_Ls"), StudyParameter("c_piv"), StudyParameter("m_ch")], method="sobol",
+                  variants=("8dof",), metrics=("a_w",), samples=256)
+    table = run_study(study).summary.set_index("parameter")
+    assert table.loc["k_Ls", "ST"] == 0.0 and table.loc["c_piv", "ST"] == 0.0
+    assert table.loc["m_ch", "S1"] == pytest.approx(1.0, abs=0.05)
+    assert table.loc["m_ch", "ST"] == pytest.approx(1.0, abs=0.05)
+    assert (table["S1_conf"] >= 0).all()
+
+
+def test_monte_carlo_summary_is_the_direct_count():
+    study = Study([StudyParameter("m_ch"), StudyParameter("c_piv"), StudyParameter("k_t2")], method="monte_carlo",
+                  metrics=("a_w", "liftoff_margin"), samples=200, seed=3)
+    done = run_study(study)
+    a = done.results[done.results.variant == "8dof"].set_index("design")
+    b = done.results[done.results.variant == "9dof"].set_index("design")
+    row = done.summary.set_index("metric").loc["a_w"]
+    assert row["p_b_better"] == np.mean(b["a_w"] < a["a_w"])
+    assert row["B-A mean"] == pytest.approx(np.mean(b["a_w"] - a["a_w"]), rel=1e-12)
+    assert row["B-A p95"] == pytest.approx(np.percentile(b["a_w"] - a["a_w"], 95), rel=1e-12)
+    row = done.summary.set_index("metric").loc["liftoff_margin"]
+    assert row["p_b_better"] == np.mean(b["liftoff_margin"] > a["liftoff_margin"])  # larger margin is better
+    # the same designs for both variants, drawn from the plausible ranges
+    pd.testing.assert_frame_equal(a[["m_ch", "c_piv", "k_t2"]], b[["m_ch", "c_piv", "k_t2"]])
+    lo, hi = SPECS_BY_NAME["k_t2"].plausible
+    assert a["k_t2"].between(lo, hi).all()
+
+
+def _dominated(x, y, i):
+    better_eq = (x <= x[i]) & (y <= y[i])
+    strictly = (x < x[i]) | (y < y[i])
+    return bool(np.any(better_eq & strictly))
+
+
+def test_pareto_front_equals_brute_force_dominance():
+    rng = np.random.default_rng(0)
+    x, y = rng.integers(0, 12, 300).astype(float), rng.integers(0, 12, 300).astype(float)  # many ties
+    y[5] = np.nan
+    mask = pareto_front(x, y)
+    ok = np.isfinite(x) & np.isfinite(y)
+    expected = np.array([ok[i] and not _dominated(x[ok], y[ok], list(np.flatnonzero(ok)).index(i)) if ok[i] else False for i in range(x.size)])
+    np.testing.assert_array_equal(mask, expected)
+    # maximizing y is minimizing −y
+    np.testing.assert_array_equal(pareto_front(x, y, "min", "max"), pareto_front(x, -y))
+
+
+def test_study_runs_identically_on_a_dask_cluster():
+    distributed = pytest.importorskip("distributed")
+    study = Study([StudyParameter("l_Ls", n=6), StudyParameter("c_piv", n=5)], variants=("8dof", "9dof"),
+                  metrics=("a_w", "road_stress", "f_walk"))
+    local = run_study(study, chunk_size=7).results
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = evaluate_designs(study.designs(), study, chunk_size=4, client=client)
+    pd.testing.assert_frame_equal(local, remote, check_exact=False, rtol=1e-12)
+    assert remote.attrs["study"] == study.check().to_dict()
+
+
+def test_cancel_stops_between_chunks():
+    calls = []
+    study = Study([StudyParameter("m_ch", n=50)], variants=("9dof",), metrics=("a_w",))
+    out = evaluate_designs(study.designs(), study, chunk_size=10, progress=lambda k, n: calls.append((k, n)),
+                           cancelled=lambda: len(calls) >= 2)
+    assert out.attrs["cancelled"] and len(out) == 20 and calls == [(1, 5), (2, 5)]
+
+
+def test_bad_studies_are_refused_with_the_reason():
+    with pytest.raises(ValueError, match="unknown study parameter 'k_LS'"):
+        Study([StudyParameter("k_LS")]).check()
+    with pytest.raises(ValueError, match="k_Ls: the range must be finite with low < high"):
+        Study([StudyParameter("k_Ls", 5e5, 4e5)]).check()
+    with pytest.raises(ValueError, match="method must be one of"):
+        Study([StudyParameter("k_Ls")], method="optimize").check()
+    with pytest.raises(ValueError, match="monte_carlo compares two variants"):
+        Study([StudyParameter("k_Ls")], method="monte_carlo", variants=("9dof",)).check()
+    with pytest.raises(ValueError, match="vary either l_Ls or s_2/s_3"):
+        Study([StudyParameter("l_Ls"), StudyParameter("s_3")]).check()
+    with pytest.raises(ValueError, match="samples must be an integer"):
+        Study([StudyParameter("k_Ls")], method="pareto", samples=0).check()
+    with pytest.raises(ValueError, match="design 0: k_Ls"):
+        run_study(Study([StudyParameter("k_Ls", -1.0, 1.0, n=2)], variants=("9dof",)))
+
+
+def test_cli_writes_parquet_and_csv_with_provenance(tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text('method = "pareto"\nvariants = ["8dof", "9dof"]\nmetrics = ["a_w", "road_stress"]\nsamples = 30\n'
+                    '[road]\nclass = "D"\nspeed = 12.0\n[parameters.l_Ls]\n[parameters.c_piv]\nhigh = 5000.0\n')
+    out = tmp_path / "r.parquet"
+    run = subprocess.run([sys.executable, "-m", "model", "study", str(spec), "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    table = pd.read_parquet(out)
+    assert len(table) == 60 and table["on_front"].any()
+    assert table.attrs["study"]["road_class"] == "D" and table.attrs["study"]["parameters"][1]["high"] == 5000.0
+    assert table.attrs["version"]
+    assert load_study(str(spec)).speed == 12.0
+    csv = tmp_path / "r.csv"
+    run = subprocess.run([sys.executable, "-m", "model", "study", str(spec), "--out", str(csv)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    pd.testing.assert_frame_equal(pd.read_csv(csv, keep_default_na=False, na_values=[""]).drop(columns="error"),
+                                  table.drop(columns="error"), check_dtype=False, rtol=1e-12)
+    assert json.loads((tmp_path / "r.json").read_text())["study"]["method"] == "pareto"
+    spec.write_text('method = "grid"\n[parameters.k_Ls]\nlow = 7\nhigh = 1\n')
+    run = subprocess.run([sys.executable, "-m", "model", "study", str(spec), "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 2 and "k_Ls: the range must be finite with low < high" in run.stderr
