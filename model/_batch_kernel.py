@@ -27,9 +27,10 @@ import numpy as np
 from numba import njit
 
 _RESTART = 128  # exact phases every this many points (rounding grows like √n in between)
+_BLOCK = 256  # grid points per block of the modal sum (its arrays stay in the L1 cache)
 
 
-@njit(cache=True, fastmath=True, nogil=True)
+@njit(cache=True, fastmath=True, nogil=True, error_model="numpy")
 def _gain2(coefficients, orders, omega, out):
     """|W(jω)|² of a weighting given as polynomial sections, for every ω."""
     for k in range(omega.size):
@@ -46,7 +47,7 @@ def _gain2(coefficients, orders, omega, out):
                 out[k] = out[k] * mag2 if part == 0 else out[k] / mag2
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _phases(omega, tau, p_re, p_im):
     """exp(−jωτ) along an increasing ω by angle addition, restarted exactly every _RESTART points."""
     c, s = 1.0, 0.0
@@ -65,7 +66,7 @@ def _phases(omega, tau, p_re, p_im):
         p_re[k], p_im[k] = c, s
 
 
-@njit(cache=True, fastmath=True, nogil=True)
+@njit(cache=True, fastmath=True, nogil=True, error_model="numpy")
 def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_lo, band_hi, psd_scale,
                    seat, wk_coefficients, wk_orders, wf_coefficients, wf_orders, differences, out):
     """Accumulate σ² (N, S, n_ch) into ``out``.
@@ -100,8 +101,9 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
     omega = np.empty(F)
     wk2, wf2, w = np.empty(F), np.empty(F), np.empty(F)
     p_re, p_im = np.empty((3, F)), np.empty((3, F))
-    t_re, t_im = np.empty(F), np.empty(F)
-    y_re, y_im = np.empty((n_out, F)), np.empty((n_out, F))
+    # the modal sum runs over blocks of the grid that stay in the L1 cache
+    t_re, t_im = np.empty(_BLOCK), np.empty(_BLOCK)
+    y_re, y_im = np.empty((n_out, _BLOCK)), np.empty((n_out, _BLOCK))
     for d in range(n_designs):
         L = lengths[d]
         if L == 0:
@@ -114,30 +116,6 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
             p_re[0, :L], p_im[0, :L] = 1.0, 0.0
             for i in range(1, 3):
                 _phases(omega[:L], positions[d, i] / speeds[s], p_re[i, :L], p_im[i, :L])
-            # feedthrough Σ_i (D + jωE) p_i
-            for o in range(n_out):
-                for k in range(L):
-                    re, im = 0.0, 0.0
-                    for i in range(3):
-                        a, b = D[d, o, i], omega[k] * E[d, o, i]
-                        re += a * p_re[i, k] - b * p_im[i, k]
-                        im += a * p_im[i, k] + b * p_re[i, k]
-                    y_re[o, k], y_im[o, k] = re, im
-            for m in range(n_modes):
-                lr, li = poles[d, m].real, poles[d, m].imag
-                m0, m1, m2 = MI[d, m, 0], MI[d, m, 1], MI[d, m, 2]
-                for k in range(L):
-                    qr = m0.real + m1.real * p_re[1, k] - m1.imag * p_im[1, k] + m2.real * p_re[2, k] - m2.imag * p_im[2, k]
-                    qi = m0.imag + m1.real * p_im[1, k] + m1.imag * p_re[1, k] + m2.real * p_im[2, k] + m2.imag * p_re[2, k]
-                    dr, di = -lr, omega[k] - li  # jω − λ
-                    r = 1.0 / (dr * dr + di * di)
-                    gr, gi = dr * r, -di * r
-                    t_re[k], t_im[k] = qr * gr - qi * gi, qr * gi + qi * gr
-                for o in range(n_out):
-                    cr, ci = CV[d, o, m].real, CV[d, o, m].imag
-                    for k in range(L):
-                        y_re[o, k] += cr * t_re[k] - ci * t_im[k]
-                        y_im[o, k] += cr * t_im[k] + ci * t_re[k]
             # trapezoid weights in ln f, each cell clipped to the band (spectral.trapezoid_weights),
             # times the ln-f integrand factor f·G_u = psd_scale/f
             a, b = math.log(band_lo[s]), math.log(band_hi[s])
@@ -152,21 +130,85 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
                     w[k + 1] += ((q - xl) ** 2 - (p - xl) ** 2) / (2.0 * h)
             for k in range(L):
                 w[k] *= psd_scale[s] / f[d, k]
+            for k0 in range(0, L, _BLOCK):
+                n = min(_BLOCK, L - k0)
+                # feedthrough Σ_i (D + jωE) p_i
+                for o in range(n_out):
+                    for j in range(n):
+                        k = k0 + j
+                        re, im = 0.0, 0.0
+                        for i in range(3):
+                            a_, b_ = D[d, o, i], omega[k] * E[d, o, i]
+                            re += a_ * p_re[i, k] - b_ * p_im[i, k]
+                            im += a_ * p_im[i, k] + b_ * p_re[i, k]
+                        y_re[o, j], y_im[o, j] = re, im
+                for m in range(n_modes):
+                    lr, li = poles[d, m].real, poles[d, m].imag
+                    m0, m1, m2 = MI[d, m, 0], MI[d, m, 1], MI[d, m, 2]
+                    for j in range(n):
+                        k = k0 + j
+                        qr = m0.real + m1.real * p_re[1, k] - m1.imag * p_im[1, k] + m2.real * p_re[2, k] - m2.imag * p_im[2, k]
+                        qi = m0.imag + m1.real * p_im[1, k] + m1.imag * p_re[1, k] + m2.real * p_im[2, k] + m2.imag * p_re[2, k]
+                        dr, di = -lr, omega[k] - li  # jω − λ
+                        r = 1.0 / (dr * dr + di * di)
+                        gr, gi = dr * r, -di * r
+                        t_re[j], t_im[j] = qr * gr - qi * gi, qr * gi + qi * gr
+                    for o in range(n_out):
+                        cr, ci = CV[d, o, m].real, CV[d, o, m].imag
+                        for j in range(n):
+                            y_re[o, j] += cr * t_re[j] - ci * t_im[j]
+                            y_im[o, j] += cr * t_im[j] + ci * t_re[j]
+                for o in range(n_out):
+                    acc = 0.0
+                    for j in range(n):
+                        acc += w[k0 + j] * (y_re[o, j] ** 2 + y_im[o, j] ** 2)
+                    out[d, s, o] += acc
+                acc_k, acc_f = 0.0, 0.0
+                for j in range(n):
+                    mag2 = w[k0 + j] * (y_re[seat, j] ** 2 + y_im[seat, j] ** 2)
+                    acc_k += mag2 * wk2[k0 + j]
+                    acc_f += mag2 * wf2[k0 + j]
+                out[d, s, n_out] += acc_k
+                out[d, s, n_out + 1] += acc_f
+                for p in range(n_pairs):
+                    i0, i1 = differences[p, 0], differences[p, 1]
+                    acc = 0.0
+                    for j in range(n):
+                        acc += w[k0 + j] * ((y_re[i0, j] - y_re[i1, j]) ** 2 + (y_im[i0, j] - y_im[i1, j]) ** 2)
+                    out[d, s, n_out + 2 + p] += acc
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def response_extremes(Phi, G0, G1, u, u_rate, C, D, E, y_max, y_min):
+    """Largest and smallest value of every output y = C x + D u + E u̇ along the exact recursion.
+
+    x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1] from rest (x = 0), as :func:`model.simulate`
+    (first-order hold); no history is kept.  Shapes: Φ (N, n, n), Γ (N, n, 3),
+    u and u̇ (N, T, 3), C (N, O, n), D and E (N, O, 3), y_max and y_min (N, O).
+    """
+    n_designs, n_states = Phi.shape[0], Phi.shape[1]
+    n_out, T = C.shape[1], u.shape[1]
+    x = np.empty(n_states)
+    x_new = np.empty(n_states)
+    for d in range(n_designs):
+        x[:] = 0.0
+        for o in range(n_out):
+            y_max[d, o], y_min[d, o] = -np.inf, np.inf
+        for k in range(T):
             for o in range(n_out):
-                acc = 0.0
-                for k in range(L):
-                    acc += w[k] * (y_re[o, k] ** 2 + y_im[o, k] ** 2)
-                out[d, s, o] += acc
-            acc_k, acc_f = 0.0, 0.0
-            for k in range(L):
-                mag2 = y_re[seat, k] ** 2 + y_im[seat, k] ** 2
-                acc_k += w[k] * mag2 * wk2[k]
-                acc_f += w[k] * mag2 * wf2[k]
-            out[d, s, n_out] += acc_k
-            out[d, s, n_out + 1] += acc_f
-            for p in range(n_pairs):
-                i0, i1 = differences[p, 0], differences[p, 1]
-                acc = 0.0
-                for k in range(L):
-                    acc += w[k] * ((y_re[i0, k] - y_re[i1, k]) ** 2 + (y_im[i0, k] - y_im[i1, k]) ** 2)
-                out[d, s, n_out + 2 + p] += acc
+                y = 0.0
+                for i in range(n_states):
+                    y += C[d, o, i] * x[i]
+                for i in range(3):
+                    y += D[d, o, i] * u[d, k, i] + E[d, o, i] * u_rate[d, k, i]
+                y_max[d, o] = max(y_max[d, o], y)
+                y_min[d, o] = min(y_min[d, o], y)
+            if k + 1 < T:
+                for i in range(n_states):
+                    s = 0.0
+                    for j in range(n_states):
+                        s += Phi[d, i, j] * x[j]
+                    for r in range(3):
+                        s += G0[d, i, r] * u[d, k, r] + G1[d, i, r] * u[d, k + 1, r]
+                    x_new[i] = s
+                x[:] = x_new

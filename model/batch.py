@@ -21,7 +21,7 @@ import numpy as np
 from ._blas import single_blas_thread
 from .assembly import Matrices, assemble
 from .parameters import PARAMETER_SPECS, TruckParameters, check_design_values
-from .system import MAX_EIGVEC_COND, OutputSet, build_outputs
+from .system import MAX_EIGVEC_COND, OutputSet, build_outputs, state_space, static_deflection
 from .variants import VARIANT_NAMES, VARIANTS
 
 __all__ = ["DesignBatch", "design_values"]
@@ -106,7 +106,7 @@ class DesignBatch:
         spec = VARIANTS[variant]
         self.dofs = spec.dofs
         self.matrices: Matrices = assemble(spec.elements, spec.dofs, self.values)
-        self.A, self.B, self.Minv_C_u = _state_matrices(self.matrices)
+        self.A, self.B, self.Minv_C_u = state_space(self.matrices)
 
     def _validate(self) -> None:
         check_design_values(self.values, self.variant)
@@ -123,28 +123,11 @@ class DesignBatch:
     @cached_property
     def static_tire_loads(self) -> np.ndarray:
         """Static tire load per axle (N, 3), N: K q = f_g, F_i = −k_i J_i q (as :func:`model.static_axle_loads`)."""
-        m = self.matrices
-        q = np.linalg.solve(m.K, m.gravity_force[..., None])[..., 0]
-        return np.stack([-np.asarray(k) * np.einsum("...n,...n->...", J, q) for J, k, _ in m.tires], axis=-1)
+        return static_deflection(self.matrices)[1]
 
     def positions(self) -> np.ndarray:
         """Axle positions s_1 = 0, s_2, s_3 of every design, (N, 3), m."""
         return np.column_stack([np.zeros(self.size), self.values["s_2"], self.values["s_3"]])
-
-
-@single_blas_thread
-def _state_matrices(m: Matrices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A, B for x = [q, q̇ − M⁻¹C_u u], as :class:`~model.system.TruckModel` builds them."""
-    n = m.M.shape[-1]
-    Minv = np.linalg.inv(m.M)
-    Minv_C_u = Minv @ m.C_u
-    N = m.M.shape[0]
-    A = np.zeros((N, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -Minv @ m.K
-    A[:, n:, n:] = -Minv @ m.C
-    B = np.concatenate([Minv_C_u, Minv @ (m.K_u - m.C @ Minv_C_u)], axis=1)
-    return A, B, Minv_C_u
 
 
 @single_blas_thread

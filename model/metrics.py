@@ -36,6 +36,10 @@ Conventions (README, "Design studies"):
   anti-phase (the beam's walk; with independent axles the axles' anti-phase
   hop), ``hop`` in phase.  A half-truck has no axle roll, so a full truck's
   tramp appears here as this in-phase rear hop.
+* Bump (the exact linear solver, :func:`model.simulate`'s first-order hold):
+  peak |a_z_s|, the highest and lowest total tire load over static (a lowest
+  below 0 means the linear tire would pull the wheel down: it lifts off) and
+  the largest suspension travel, driving from rest over one bump.
 * Road-friendly suspension after EU 96/53/EC Annex II: the sprung mass above
   the drive-axle group, in free transient vertical vibration, at most 2.0 Hz
   and damped at least 20 % of critical.  The Annex III test drops or releases
@@ -56,13 +60,18 @@ from typing import Mapping, Sequence
 import numpy as np
 from scipy.special import ndtr
 
+from . import _checks
+from ._batch_kernel import response_extremes
 from .batch import DesignBatch, design_values
 from .batch_spectral import batch_road_sigma
+from .road import Bump, time_grid
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
 from .roughness import road_class as canonical_class
 from .sweep import DEFAULT_COMFORT_THRESHOLD, max_safe_speed
+from .system import first_order_hold
 
-__all__ = ["Metric", "METRICS", "METRIC_GROUPS", "design_metrics", "ROAD_FRIENDLY_MAX_HZ", "ROAD_FRIENDLY_MIN_ZETA"]
+__all__ = ["Metric", "METRICS", "METRIC_GROUPS", "design_metrics", "modal_metrics", "bump_metrics", "DEFAULT_BUMP",
+           "ROAD_FRIENDLY_MAX_HZ", "ROAD_FRIENDLY_MIN_ZETA"]
 
 #: EU 96/53/EC Annex II: the road-friendly suspension's limits.
 ROAD_FRIENDLY_MAX_HZ = 2.0
@@ -109,6 +118,10 @@ METRICS: dict[str, Metric] = {m.name: m for m in (
     _M("rear_wear", "-", "tandem fourth-power wear over an equal static tandem", "min", "tire loads and road"),
     _M("liftoff_margin", "-", "lift-off margin min(1 − 3·DLC)", "max", "tire loads and road"),
     _M("v_max", "m/s", "fastest acceptable speed (comfort and lift-off)", "max", "tire loads and road"),
+    _M("bump_seat_peak", "m/s²", "bump: peak seat acceleration |a_z_s|", "min", "bump"),
+    _M("bump_load_peak", "-", "bump: peak tire load over static, worst axle", "min", "bump"),
+    _M("bump_min_load", "-", "bump: lowest tire load over static, worst axle (< 0: lift-off)", "max", "bump"),
+    _M("bump_travel_peak", "m", "bump: largest suspension travel |d|", "min", "bump"),
     _M("f_bounce", "Hz", "chassis bounce frequency", "", "modes"),
     _M("zeta_bounce", "-", "chassis bounce damping ratio", "max", "modes"),
     _M("f_pitch", "Hz", "chassis pitch frequency", "", "modes"),
@@ -130,6 +143,12 @@ for _m in METRICS.values():
 del _m
 
 _MODAL = frozenset(METRIC_GROUPS["modes"])
+_BUMP = frozenset(METRIC_GROUPS["bump"])
+
+#: The bump of the bump metrics, unless a study gives its own: the paper's 0.1 m bump at 5 m/s.
+DEFAULT_BUMP = {"height": 0.1, "ramp_length": 1.0, "plateau_length": 1.0, "speed": 5.0}
+BUMP_DT = 0.002  # s; the exact first-order hold is exact for the sampled road
+BUMP_LEAD, BUMP_SETTLE = 0.5, 3.0  # s of level road before axle 1 meets the bump, after axle 3 leaves it
 
 
 def design_metrics(
@@ -146,6 +165,7 @@ def design_metrics(
     duration_h: float = 8.0,
     limit_speeds: Sequence[float] | None = None,
     comfort_threshold: float = DEFAULT_COMFORT_THRESHOLD,
+    bump: Mapping[str, float] | None = None,
 ) -> dict[str, np.ndarray]:
     """Metrics of N designs of one variant on a random ISO 8608 road.
 
@@ -168,11 +188,17 @@ def design_metrics(
         Strictly increasing speeds (m/s) over which ``v_max`` is found.
     comfort_threshold : float
         a_w limit of ``v_max``, m/s².
+    bump : mapping, optional
+        The bump metrics' bump and speed: ``height``, ``ramp_length``,
+        ``plateau_length`` (m) and ``speed`` (m/s); default :data:`DEFAULT_BUMP`.
+        Each design drives over it from rest on level road (0.5 s of lead, 3 s
+        of settling after axle 3), solved exactly (:func:`model.simulate`'s
+        first-order hold, dt = 2 ms).
 
     Returns
     -------
     dict name → ndarray (N,)
-        NaN where a design could not be evaluated (an undamped mode in the
+        Random-road metrics are NaN where a design could not be evaluated (an undamped mode in the
         road band: infinite variance); ``"error"`` then holds the reason per
         design ("" where fine).
 
@@ -188,12 +214,14 @@ def design_metrics(
     batch = DesignBatch(design_values(designs, base), variant)
     out: dict[str, np.ndarray] = {}
     errors = np.full(batch.size, "", dtype=object)
-    if any(n not in _MODAL for n in names):
-        _road_metrics(batch, canonical_class(road_class), float(speed), n_min, n_max, n_points, duration_h, out, errors)
+    if any(n not in _MODAL and n not in _BUMP for n in names):
+        _road_metrics(batch, canonical_class(road_class), float(speed), n_min, n_max, n_points, duration_h, out, errors, names)
         if "v_max" in names:
             out["v_max"] = _speed_limit(batch, canonical_class(road_class), limit_speeds, n_min, n_max, n_points, comfort_threshold)
     if any(n in _MODAL for n in names):
         out.update(modal_metrics(batch))
+    if any(n in _BUMP for n in names):
+        out.update(bump_metrics(batch, {**DEFAULT_BUMP, **dict(bump or {})}))
     result = {n: out[n] for n in names}
     result["error"] = errors
     return result
@@ -214,16 +242,20 @@ def _metric_names(metrics, limit_speeds) -> list[str]:
 _TRAVEL = {f"travel{i}": (f"z_w{i}", f"z_ch_a{i}") for i in (1, 2, 3)}
 
 
-def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, errors) -> None:
-    spectra = batch_road_sigma(batch, cls, [speed], n_min, n_max, n_points, outputs=["th_ch"], differences=_TRAVEL)
+def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, errors, names) -> None:
+    # the pitch and travel channels cost a modal sum each: only when asked for
+    travel = {"travel_rms", "stop_probability"} & set(names)
+    spectra = batch_road_sigma(batch, cls, [speed], n_min, n_max, n_points, outputs=["th_ch"] if "pitch_rms" in names else [],
+                               differences=_TRAVEL if travel else None)
     for d, why in spectra.reason.items():
         errors[d] = why
     rms = {name: spectra.rms(name)[:, 0] for name in spectra.channels}
     T = duration_h * 3600.0
     out["a_w"], out["a_wf"] = rms["Wk·a_z_s"], rms["Wf·a_z_s"]
     out["vdv"], out["msdv"] = out["a_w"] * (3.0 * T) ** 0.25, out["a_wf"] * np.sqrt(T)
-    out["pitch_rms"] = rms["th_ch"]
-    travel = np.column_stack([rms[f"travel{i}"] for i in (1, 2, 3)])
+    nan = np.full(batch.size, np.nan)
+    out["pitch_rms"] = rms.get("th_ch", nan)
+    travel = np.column_stack([rms.get(f"travel{i}", nan) for i in (1, 2, 3)])
     out["travel_rms"] = travel.max(axis=1)
     gap_c, gap_r = batch.values["gap_c"][:, None], batch.values["gap_r"][:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -259,6 +291,40 @@ def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold) -> np.nd
             found = max_safe_speed(v, a_w[d], margin[d], threshold).speed
             limit[d] = np.nan if found is None else found
     return limit
+
+
+def bump_inputs(batch: DesignBatch, bump: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """The time grid and the road under each axle of every design, (T,) and (N, T, 3), for the bump metrics."""
+    unknown = sorted(set(bump) - set(DEFAULT_BUMP))
+    if unknown:
+        raise ValueError(f"unknown bump setting(s) {unknown}; known: {', '.join(DEFAULT_BUMP)}")
+    v = _checks.speed(bump["speed"])
+    road = Bump(bump["height"], bump["ramp_length"], bump["plateau_length"], start=v * BUMP_LEAD)
+    duration = (road.extent[1] + float(batch.values["s_3"].max())) / v + BUMP_SETTLE
+    t = time_grid(duration, BUMP_DT)
+    x = v * t[None, :, None] - batch.positions()[:, None, :]  # axle i is s_i behind axle 1
+    return t, road.height_at(x)
+
+
+def bump_metrics(batch: DesignBatch, bump: Mapping[str, float] = DEFAULT_BUMP) -> dict[str, np.ndarray]:
+    """Peaks of the seat acceleration, tire loads and suspension travel over a bump, (N,) each."""
+    t, u = bump_inputs(batch, {**DEFAULT_BUMP, **dict(bump)})
+    Phi, G0, G1 = first_order_hold(batch.A, batch.B, BUMP_DT)
+    rows = batch.outputs
+    names = ["a_z_s", "F_t1", "F_t2", "F_t3"]
+    idx = rows.index(names)
+    travel = [(rows.index([f"z_w{i}"])[0], rows.index([f"z_ch_a{i}"])[0]) for i in (1, 2, 3)]
+    C, D, E = (np.concatenate([X[:, idx], np.stack([X[:, a] - X[:, b] for a, b in travel], axis=1)], axis=1)
+               for X in (rows.C, rows.D, rows.E))
+    y_max, y_min = np.empty((batch.size, C.shape[1])), np.empty((batch.size, C.shape[1]))
+    response_extremes(Phi, G0, G1, u, np.gradient(u, t, axis=1), C, D, E, y_max, y_min)
+    S = batch.static_tire_loads
+    return {
+        "bump_seat_peak": np.maximum(y_max[:, 0], -y_min[:, 0]),
+        "bump_load_peak": ((S + y_max[:, 1:4]) / S).max(axis=1),
+        "bump_min_load": ((S + y_min[:, 1:4]) / S).min(axis=1),
+        "bump_travel_peak": np.maximum(y_max[:, 4:], -y_min[:, 4:]).max(axis=1),
+    }
 
 
 def modal_metrics(batch: DesignBatch) -> dict[str, np.ndarray]:

@@ -110,7 +110,9 @@ class Study:
     ``samples`` is the number of random designs (monte_carlo, pareto) or the
     Sobol base sample N (N·(D + 2) designs); ``rel_step`` the relative step of
     the local central differences; ``base`` overrides the T810 defaults of the
-    parameters that do not vary.
+    parameters that do not vary; ``bump`` the bump metrics' bump (height,
+    ramp_length, plateau_length in m, speed in m/s; see
+    :data:`model.metrics.DEFAULT_BUMP`).
     """
 
     parameters: tuple[StudyParameter, ...]
@@ -124,6 +126,7 @@ class Study:
     duration_h: float = 8.0
     limit_speeds: tuple[float, ...] | None = None
     base: Mapping[str, float] = field(default_factory=dict)
+    bump: Mapping[str, float] = field(default_factory=dict)
     samples: int = 1000
     seed: int = 1
     rel_step: float = 1e-3
@@ -133,6 +136,7 @@ class Study:
         object.__setattr__(self, "variants", tuple(self.variants))
         object.__setattr__(self, "metrics", tuple(self.metrics))
         object.__setattr__(self, "base", dict(self.base))
+        object.__setattr__(self, "bump", dict(self.bump))
         if self.limit_speeds is not None:
             object.__setattr__(self, "limit_speeds", tuple(float(v) for v in self.limit_speeds))
 
@@ -252,7 +256,7 @@ def evaluate_chunk(designs: pd.DataFrame, study: Study) -> pd.DataFrame:
         metrics = design_metrics(
             columns, variant, base=TruckParameters(**study.base), metrics=study.metrics, road_class=study.road_class,
             speed=study.speed, n_min=study.n_min, n_max=study.n_max, duration_h=study.duration_h,
-            limit_speeds=study.limit_speeds,
+            limit_speeds=study.limit_speeds, bump=study.bump,
         )
         frame = designs.copy()
         frame.insert(0, "variant", variant)

@@ -24,7 +24,7 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "build_outputs", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
+__all__ = ["TruckModel", "build_model", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
 
@@ -146,12 +146,8 @@ class TruckModel:
         self.dofs = matrices.dofs
         self.M, self.C, self.K = matrices.M, matrices.C, matrices.K
         self.K_u, self.C_u = matrices.K_u, matrices.C_u
-        n = len(self.dofs)
-        self.n_dof = n
-        Minv = np.linalg.inv(self.M)
-        self.Minv_C_u = Minv @ self.C_u
-        self.A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.C]])
-        self.B = np.vstack([self.Minv_C_u, Minv @ (self.K_u - self.C @ self.Minv_C_u)])
+        self.n_dof = len(self.dofs)
+        self.A, self.B, self.Minv_C_u = state_space(matrices)
         self.outputs = self._build_outputs()
         self._discrete_cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
@@ -191,14 +187,7 @@ class TruckModel:
         """
         key = float(dt)
         if key not in self._discrete_cache:
-            n, m = self.n_states, 3
-            block = np.zeros((n + 2 * m, n + 2 * m))
-            block[:n, :n] = self.A * dt
-            block[:n, n : n + m] = self.B * dt
-            block[n : n + m, n + m :] = np.eye(m)
-            E = scipy.linalg.expm(block)
-            Phi, G_a, G_b = E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
-            self._discrete_cache[key] = (Phi, G_a - G_b, G_b)
+            self._discrete_cache[key] = first_order_hold(self.A, self.B, key)
         return self._discrete_cache[key]
 
     # -- statics ---------------------------------------------------------------
@@ -218,8 +207,7 @@ class TruckModel:
                 f"{self.variant} has no static equilibrium: its stiffness matrix is singular "
                 "(the chassis is not supported at the rear)"
             )
-        q = np.linalg.solve(K, f)
-        forces = np.array([-k * (J @ q) for J, k, _ in self.matrices.tires])
+        q, forces = static_deflection(self.matrices)
         return StaticEquilibrium(q, forces, self.matrices.total_weight)
 
     # -- analyses (implemented in their own modules) -------------------------------
@@ -234,6 +222,41 @@ class TruckModel:
         from .frequency import frequency_response
 
         return frequency_response(self, f_hz, outputs=outputs, speed=speed)
+
+
+def state_space(m: Matrices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A, B and M⁻¹C_u for x = [q, q̇ − M⁻¹C_u u], of one model or a batch (matrices (..., n, n))."""
+    n = m.M.shape[-1]
+    Minv = np.linalg.inv(m.M)
+    Minv_C_u = Minv @ m.C_u
+    A = np.zeros(m.M.shape[:-2] + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -Minv @ m.K
+    A[..., n:, n:] = -Minv @ m.C
+    B = np.concatenate([Minv_C_u, Minv @ (m.K_u - m.C @ Minv_C_u)], axis=-2)
+    return A, B, Minv_C_u
+
+
+def first_order_hold(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Φ, Γ0, Γ1) with x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1], exact for u linear between samples.
+
+    One block matrix exponential (of one model, or of each of a batch: A (..., n, n)).
+    """
+    n, m = A.shape[-1], B.shape[-1]
+    block = np.zeros(A.shape[:-2] + (n + 2 * m, n + 2 * m))
+    block[..., :n, :n] = A * dt
+    block[..., :n, n : n + m] = B * dt
+    block[..., n : n + m, n + m :] = np.eye(m)
+    E = scipy.linalg.expm(block)
+    Phi, G_a, G_b = E[..., :n, :n], E[..., :n, n : n + m], E[..., :n, n + m :]
+    return np.ascontiguousarray(Phi), np.ascontiguousarray(G_a - G_b), np.ascontiguousarray(G_b)
+
+
+def static_deflection(m: Matrices) -> tuple[np.ndarray, np.ndarray]:
+    """q with K q = f_g and the static tire loads F_i = −k_i J_i q (+ = compression), of one model or a batch."""
+    q = np.linalg.solve(m.K, m.gravity_force[..., None])[..., 0]
+    forces = np.stack([-np.asarray(k) * np.einsum("...n,...n->...", J, q) for J, k, _ in m.tires], axis=-1)
+    return q, forces
 
 
 def build_outputs(dofs, matrices: Matrices, values, A: np.ndarray, B: np.ndarray, Minv_C_u: np.ndarray) -> OutputSet:

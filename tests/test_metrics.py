@@ -10,7 +10,7 @@ from model import TruckParameters, build_model, modes, random_road_response, sim
 from model.modal import dominant_dof
 from model.batch import DesignBatch, design_values
 from model.batch_spectral import batch_road_sigma
-from model.metrics import METRICS, METRIC_GROUPS, design_metrics, modal_metrics
+from model.metrics import DEFAULT_BUMP, METRICS, METRIC_GROUPS, bump_inputs, design_metrics, modal_metrics
 
 DESIGNS = {"k_Ls": [3e5, 4e5, 6e5], "c_piv": [0.0, 5e3, 1.5e4], "m_ch": [5000.0, 5550.0, 6200.0]}
 
@@ -131,6 +131,30 @@ def test_road_friendly_virtual_test_matches_a_free_vibration():
     assert f_d == pytest.approx(out["f_rf"][0], rel=0.08)
     assert zeta == pytest.approx(out["zeta_rf"][0], rel=0.2)
     assert out["road_friendly"][0] == float(out["f_rf"][0] <= 2.0 and out["zeta_rf"][0] >= 0.2)
+
+
+def test_bump_metrics_are_the_peaks_of_simulate():
+    """The batched exact recursion against model.simulate on the same sampled road, design by design."""
+    designs = {"k_Ls": [3e5, 6e5], "c_t2": [0.0, 4000.0], "s_3": [4.6, 4.9]}
+    bump = {"height": 0.12, "speed": 7.0}
+    out = design_metrics(designs, "9dof", metrics=list(METRIC_GROUPS["bump"]), bump=bump)
+    batch = DesignBatch(design_values(designs), "9dof")
+    t, u = bump_inputs(batch, {**DEFAULT_BUMP, **bump})
+    for d in range(2):
+        r = simulate(build_model(TruckParameters(**{k: v[d] for k, v in designs.items()}), "9dof"), t, u[d])
+        S = batch.static_tire_loads[d]
+        load = np.array([(S[i] + r[f"F_t{i + 1}"]) / S[i] for i in range(3)])
+        assert out["bump_seat_peak"][d] == pytest.approx(np.abs(r["a_z_s"]).max(), rel=1e-9)
+        assert out["bump_load_peak"][d] == pytest.approx(load.max(), rel=1e-9)
+        assert out["bump_min_load"][d] == pytest.approx(load.min(), rel=1e-9)
+        travel = max(np.abs(r[f"z_w{i}"] - r[f"z_ch_a{i}"]).max() for i in (1, 2, 3))
+        assert out["bump_travel_peak"][d] == pytest.approx(travel, rel=1e-9)
+    # the road: axle i meets the bump s_i/v after axle 1, after 0.5 s of level road
+    assert u[1, :, 0].max() == pytest.approx(0.12) and np.all(u[:, t < 0.5, :] == 0.0)
+    first = [t[np.argmax(u[1, :, i] > 0)] for i in range(3)]
+    np.testing.assert_allclose(np.diff(first), np.diff([0.0, 3.54, 4.9]) / 7.0, atol=2 * 0.002)
+    with pytest.raises(ValueError, match="unknown bump setting"):
+        design_metrics(designs, "9dof", metrics=["bump_seat_peak"], bump={"hieght": 0.1})
 
 
 def test_metric_catalogue_and_bad_input():
