@@ -29,6 +29,7 @@ from dashboard.views.frequency import FrequencyView  # noqa: E402
 from dashboard.views.hysteresis import HysteresisView  # noqa: E402
 from dashboard.views.modes import ModesView  # noqa: E402
 from dashboard.views.schematic import SchematicView  # noqa: E402
+from dashboard.views.study import StudyView  # noqa: E402
 from dashboard.views.tire_loads import TireLoadsView  # noqa: E402
 from dashboard.views.time_response import TimeResponseView  # noqa: E402
 
@@ -46,6 +47,7 @@ TABS = (
     ("comfort", "comfort", ComfortView),
     ("modes", "modes", ModesView),
     ("nonlinear", "hysteresis", HysteresisView),
+    ("study", "study", StudyView),
     ("equations", "equations", EquationsView),
     ("files", "export", ExportView),
 )

@@ -18,8 +18,8 @@ __all__ = ["TAB_KEYS", "query_from_state", "settings_from_query", "LinkSync"]
 
 #: Tab titles by their key in the link.
 TAB_KEYS = {"time": "Time response", "tires": "Tire loads", "frequency": "Frequency response",
-            "comfort": "Ride comfort & loads", "modes": "Modes", "nonlinear": "Nonlinear", "equations": "Equations",
-            "files": "Export / files"}
+            "comfort": "Ride comfort & loads", "modes": "Modes", "nonlinear": "Nonlinear", "study": "Design study",
+            "equations": "Equations", "files": "Export / files"}
 _PARAMETERS = {spec.name for spec in PARAMETER_SPECS}
 assert not _PARAMETERS & (set(SETTINGS) | {"preset", "tab"}), "a truck parameter shares a name with a setting"
 
