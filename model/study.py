@@ -311,8 +311,11 @@ def evaluate_designs(
                 stopped = True
                 break
         parts = [got[i] for i in sorted(got)]
-    frame = pd.concat(parts) if parts else pd.DataFrame(columns=["variant", *designs.columns, *study.metrics, "error"])
-    frame = frame.reset_index().sort_values(["variant", "design"], kind="stable", key=_variant_order(study)).reset_index(drop=True)
+    if parts:
+        frame = pd.concat(parts).reset_index()
+    else:  # cancelled before the first chunk
+        frame = pd.DataFrame(columns=["design", "variant", *designs.columns, *study.metrics, "error"])
+    frame = frame.sort_values(["variant", "design"], kind="stable", key=_variant_order(study)).reset_index(drop=True)
     frame.attrs.update(study=study.to_dict(), version=package_version(), cancelled=stopped)
     return frame
 

@@ -24,6 +24,7 @@ def elasticities(results: pd.DataFrame, study) -> pd.DataFrame:
     base value is 0 (e.g. c_piv) has no elasticity; its row gives instead the
     one-sided change per step of h times its study range, as ``per_range``
     (the change of ln m over the whole range, linearized), and ``kind`` says which.
+    A metric that is 0 at the base design (e.g. ``road_friendly``) has neither: NaN.
     """
     names = [p.name for p in study.parameters]
     h = study.rel_step
@@ -35,14 +36,15 @@ def elasticities(results: pd.DataFrame, study) -> pd.DataFrame:
             plus, minus = group.iloc[1 + 2 * j], group.iloc[2 + 2 * j]
             zero = base[name] == 0.0
             for metric in study.metrics:
-                m0, mp, mm = float(base[metric]), float(plus[metric]), float(minus[metric])
+                m0, mp, mm = (np.float64(row[metric]) for row in (base, plus, minus))
                 with np.errstate(divide="ignore", invalid="ignore"):
                     if zero:
                         value = (mp - m0) / (h * m0)  # d ln m per unit fraction of the range
                     else:
                         value = (mp - mm) / (2.0 * h * m0)
+                value = float(value) if np.isfinite(value) else np.nan  # a metric that is 0 at the base has no elasticity
                 rows.append({"variant": variant, "parameter": name, "metric": metric, "base_value": float(base[name]),
-                             "metric_value": m0, "elasticity": np.nan if zero else value,
+                             "metric_value": float(m0), "elasticity": np.nan if zero else value,
                              "per_range": value if zero else np.nan, "kind": "per range" if zero else "elasticity"})
     return pd.DataFrame(rows)
 

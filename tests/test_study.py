@@ -128,6 +128,19 @@ def test_cancel_stops_between_chunks():
     assert out.attrs["cancelled"] and len(out) == 20 and calls == [(1, 5), (2, 5)]
 
 
+def test_cancel_before_the_first_chunk_gives_an_empty_table():
+    study = Study([StudyParameter("m_ch", n=5)], variants=("9dof",), metrics=("a_w",))
+    out = evaluate_designs(study.designs(), study, cancelled=lambda: True)
+    assert out.attrs["cancelled"] and len(out) == 0 and {"design", "variant", "m_ch", "a_w", "error"} <= set(out.columns)
+
+
+def test_elasticity_of_a_metric_that_is_zero_at_the_base_is_nan():
+    study = Study([StudyParameter("m_ch")], method="local", variants=("8dof",), metrics=("road_friendly", "a_w"))
+    table = run_study(study).summary.set_index("metric")
+    assert table.loc["road_friendly", "metric_value"] == 0.0 and np.isnan(table.loc["road_friendly", "elasticity"])
+    assert np.isfinite(table.loc["a_w", "elasticity"])
+
+
 def test_bad_studies_are_refused_with_the_reason():
     with pytest.raises(ValueError, match="unknown study parameter 'k_LS'"):
         Study([StudyParameter("k_LS")]).check()
