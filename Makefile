@@ -46,9 +46,10 @@ bench: test-env
 	$(PY) benchmarks/bench_nonlinear.py
 	$(PY) benchmarks/bench_dashboard.py
 	$(PY) benchmarks/bench_serve.py --quick
+	$(PY) benchmarks/bench_study.py --designs 20000
 
 screenshot: test-env chromium
-	SCREENSHOT_PATH=$(CURDIR)/assets/screenshot.png $(PY) -m pytest -q tests/browser -k screenshot
+	SCREENSHOT_PATH=$(CURDIR)/assets/screenshot.png STUDY_SCREENSHOT_PATH=$(CURDIR)/assets/study.png $(PY) -m pytest -q tests/browser -k screenshot
 
 clean:
 	rm -rf $(VENV) .pytest_cache

@@ -67,14 +67,16 @@ def _phases(omega, tau, p_re, p_im):
 
 
 @njit(cache=True, fastmath=True, nogil=True, error_model="numpy")
-def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_lo, band_hi, psd_scale,
+def band_variances(f, x, starts, lengths, poles, CV, MI, D, E, positions, speeds, band_lo, band_hi, psd_scale,
                    seat, wk_coefficients, wk_orders, wf_coefficients, wf_orders, differences, out):
     """Accumulate σ² (N, S, n_ch) into ``out``.
 
     Parameters
     ----------
-    f, x : (N, F) float
-        Each design's grid and its ln f, the first ``lengths[d]`` entries.
+    f, x : (sum of lengths,) float
+        Every design's grid and its ln f, one after the other: design d's are
+        ``starts[d] : starts[d] + lengths[d]`` (no padding: one design with a
+        long pole cluster does not lengthen the others).
     poles : (N, K) complex
     CV : (N, O, K) complex
         C_y V for the O base outputs.
@@ -97,7 +99,7 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
     """
     n_designs, n_out, n_modes = CV.shape
     n_pairs = differences.shape[0]
-    F = f.shape[1]
+    F = lengths.max() if n_designs else 0
     omega = np.empty(F)
     wk2, wf2, w = np.empty(F), np.empty(F), np.empty(F)
     p_re, p_im = np.empty((3, F)), np.empty((3, F))
@@ -105,11 +107,11 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
     t_re, t_im = np.empty(_BLOCK), np.empty(_BLOCK)
     y_re, y_im = np.empty((n_out, _BLOCK)), np.empty((n_out, _BLOCK))
     for d in range(n_designs):
-        L = lengths[d]
+        L, k0_d = lengths[d], starts[d]
         if L == 0:
             continue
         for k in range(L):
-            omega[k] = 2.0 * math.pi * f[d, k]
+            omega[k] = 2.0 * math.pi * f[k0_d + k]
         _gain2(wk_coefficients, wk_orders, omega[:L], wk2[:L])
         _gain2(wf_coefficients, wf_orders, omega[:L], wf2[:L])
         for s in range(speeds.size):
@@ -122,14 +124,14 @@ def band_variances(f, x, lengths, poles, CV, MI, D, E, positions, speeds, band_l
             for k in range(L):
                 w[k] = 0.0
             for k in range(L - 1):
-                xl, xr = x[d, k], x[d, k + 1]
+                xl, xr = x[k0_d + k], x[k0_d + k + 1]
                 p, q = min(max(a, xl), xr), min(max(b, xl), xr)
                 if q > p:
                     h = xr - xl
                     w[k] += ((xr - p) ** 2 - (xr - q) ** 2) / (2.0 * h)
                     w[k + 1] += ((q - xl) ** 2 - (p - xl) ** 2) / (2.0 * h)
             for k in range(L):
-                w[k] *= psd_scale[s] / f[d, k]
+                w[k] *= psd_scale[s] / f[k0_d + k]
             for k0 in range(0, L, _BLOCK):
                 n = min(_BLOCK, L - k0)
                 # feedthrough Σ_i (D + jωE) p_i

@@ -142,16 +142,15 @@ def batch_road_sigma(
         if d not in reason and grid[-1] < f_hi * (1 - 1e-12):
             reason[d] = "the road band reaches above the grid cap (analytic tail): evaluate with random_road_response"
     lengths = np.array([g.size for g in grids], dtype=np.int64)
-    f = np.ones((batch.size, lengths.max()))
-    for d, grid in enumerate(grids):
-        f[d, : grid.size] = grid
+    starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.int64)
     for d in reason:
         lengths[d] = 0  # not integrated
+    f = np.concatenate(grids)
     CV = np.einsum("don,dnk->dok", C.astype(complex), eig.vectors)
     psd_scale = ISO8608_GD_N0[cls] * N0**WAVINESS * v
     diff = np.array([[base.index("F_t2"), base.index("F_t3")]], dtype=np.int64)
     var = np.zeros((batch.size, v.size, len(names) + 3))
-    band_variances(f, np.log(f), lengths, eig.values, CV, eig.modal_inputs, D, E, batch.positions(), v, v * n_min,
+    band_variances(f, np.log(f), starts, lengths, eig.values, CV, eig.modal_inputs, D, E, batch.positions(), v, v * n_min,
                    np.minimum(v * n_max, f_hi), psd_scale, base.index("a_z_s"), *_WK, *_WF, diff, var)
     sigma = np.sqrt(np.maximum(var, 0.0))
     for d in reason:

@@ -299,7 +299,9 @@ def evaluate_designs(
     else:
         from distributed import as_completed
 
-        futures = client.map(evaluate_chunk, chunks, study=study, pure=False)
+        # the chunks and the study go to the workers as data, not inside the task graph
+        study_on_workers = client.scatter(study, broadcast=True)
+        futures = client.map(evaluate_chunk, client.scatter(chunks), study=study_on_workers, pure=False)
         order = {f.key: i for i, f in enumerate(futures)}
         got: dict[int, pd.DataFrame] = {}
         for done, future in enumerate(as_completed(futures), 1):

@@ -235,3 +235,26 @@ def test_every_study_control(page: Page, server):
     page.wait_for_timeout(300)  # late console messages
     watch.check()
     assert_clean_log(server)
+
+
+def test_study_screenshot(page: Page, server):
+    """The README's picture of the tab: the default 40×40 map (B − A of a_w) after a run."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    target = Path(os.environ.get("STUDY_SCREENSHOT_PATH", str(Path(tempfile.gettempdir()) / "tandem-ride-study.png")))
+    watch = PageWatch(page)
+    page.set_viewport_size({"width": 1600, "height": 1200})
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    study_tab(page)
+    run_and_wait(page, ended=r"Done:")
+    page.wait_for_function(MAP_READY_JS, arg=1600, polling=50, timeout=TIMEOUT_MS)
+    page.wait_for_timeout(500)  # let the last frame settle
+    target.parent.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(target))
+    assert target.stat().st_size > 50_000
+    print(f"\n[browser] study screenshot written to {target}")
+    watch.check()
+    assert_clean_log(server)
