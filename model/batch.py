@@ -12,16 +12,14 @@ Pure numerics: numpy.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property
 from typing import Mapping, Sequence
 
 import numpy as np
 
-from ._blas import single_blas_thread
 from .assembly import Matrices, assemble
 from .parameters import PARAMETER_SPECS, TruckParameters, check_design_values
-from .system import MAX_EIGVEC_COND, OutputSet, build_outputs, state_space, static_deflection
+from .system import EigenDecomposition, OutputSet, build_outputs, eigen_decomposition, state_space, static_deflection
 from .variants import VARIANT_NAMES, VARIANTS
 
 __all__ = ["DesignBatch", "design_values"]
@@ -57,14 +55,6 @@ def design_values(designs: Mapping[str, Sequence[float]], base: TruckParameters 
         raise ValueError(f"every design column must be one-dimensional and of one length; got shapes {sorted(sizes)}")
     n = next(iter(sizes))[0] if sizes else 1
     return {spec.name: columns[spec.name] if spec.name in columns else np.full(n, float(base_values[spec.name])) for spec in PARAMETER_SPECS}
-
-
-@dataclass(frozen=True, eq=False)
-class _Eigen:
-    values: np.ndarray  # (N, 2n)
-    vectors: np.ndarray  # (N, 2n, 2n)
-    defective: np.ndarray  # (N,) bool
-    modal_inputs: np.ndarray  # (N, 2n, 3); rows of defective designs are not used
 
 
 class DesignBatch:
@@ -116,9 +106,9 @@ class DesignBatch:
         return build_outputs(self.dofs, self.matrices, self.values, self.A, self.B, self.Minv_C_u)
 
     @cached_property
-    def eigen(self) -> _Eigen:
+    def eigen(self) -> EigenDecomposition:
         """Eigenvalues, eigenvectors and V⁻¹B of every design (one batched LAPACK call)."""
-        return _eigen(self.A, self.B)
+        return eigen_decomposition(self.A, self.B)
 
     @cached_property
     def static_tire_loads(self) -> np.ndarray:
@@ -128,11 +118,3 @@ class DesignBatch:
     def positions(self) -> np.ndarray:
         """Axle positions s_1 = 0, s_2, s_3 of every design, (N, 3), m."""
         return np.column_stack([np.zeros(self.size), self.values["s_2"], self.values["s_3"]])
-
-
-@single_blas_thread
-def _eigen(A: np.ndarray, B: np.ndarray) -> _Eigen:
-    lam, V = np.linalg.eig(A)
-    defective = ~(np.linalg.cond(V) < MAX_EIGVEC_COND)
-    V_safe = np.where(defective[:, None, None], np.eye(A.shape[-1]), V)
-    return _Eigen(lam, V, defective, np.linalg.solve(V_safe, B.astype(complex)))

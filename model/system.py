@@ -91,20 +91,27 @@ def eigen_decomposition(A: np.ndarray, B: np.ndarray | None = None) -> EigenDeco
 
     Parameters
     ----------
-    A : ndarray (n, n)
+    A : ndarray (n, n), or (N, n, n) for a batch of designs
         State matrix.
-    B : ndarray (n, m), optional
+    B : ndarray (n, m) or (N, n, m), optional
         Input matrix; without it ``modal_inputs`` is None.
 
     Returns
     -------
     EigenDecomposition
-        With read-only arrays.
+        With read-only arrays.  For a batch, ``condition`` and ``defective``
+        are arrays (N,) and ``modal_inputs`` holds V⁻¹B of every design (rows of
+        defective designs are not meaningful).
     """
     lam, V = np.linalg.eig(A)
-    cond = float(np.linalg.cond(V))
-    defective = not cond < MAX_EIGVEC_COND
-    modal_inputs = None if defective or B is None else np.linalg.solve(V, B)
+    cond = np.linalg.cond(V)
+    defective = ~(cond < MAX_EIGVEC_COND)
+    if A.ndim == 2:
+        cond, defective = float(cond), bool(defective)
+        modal_inputs = None if defective or B is None else np.linalg.solve(V, B)
+    else:  # a defective design gets V = I here, so the others still solve in one call
+        V_safe = np.where(defective[:, None, None], np.eye(A.shape[-1]), V)
+        modal_inputs = None if B is None else np.linalg.solve(V_safe, B.astype(complex))
     for a in (lam, V, modal_inputs):
         if a is not None:
             a.flags.writeable = False  # shared by every caller: nobody may sort it in place
