@@ -4,6 +4,8 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 PORT   ?= 5006
 CHROMIUM := /usr/bin/chromium
+# large downloads (the traces CSV) go over plain HTTP from here: dashboard/exports.py
+EXPORTS ?= /tmp/tandem-ride-exports
 
 .PHONY: run test env test-env chromium bench screenshot clean
 
@@ -36,7 +38,8 @@ chromium:
 
 run: env
 	@echo "Serving the dashboard at http://127.0.0.1:$(PORT)/app"
-	$(VENV)/bin/panel serve dashboard/app.py --address 127.0.0.1 --port $(PORT) --allow-websocket-origin=127.0.0.1:$(PORT) --allow-websocket-origin=localhost:$(PORT)
+	@mkdir -p $(EXPORTS)
+	TANDEM_RIDE_EXPORTS=$(EXPORTS) $(VENV)/bin/panel serve dashboard/app.py --static-dirs exports=$(EXPORTS) --address 127.0.0.1 --port $(PORT) --allow-websocket-origin=127.0.0.1:$(PORT) --allow-websocket-origin=localhost:$(PORT)
 
 test: test-env chromium
 	$(PY) -m pytest -n 2 --dist loadgroup -q

@@ -1,13 +1,22 @@
-"""Downloads (time traces CSV, parameters JSON) and uploads (parameter JSON, road CSV)."""
+"""Downloads (time traces CSV, parameters JSON) and uploads (parameter JSON, road CSV).
+
+The traces CSV goes over plain HTTP when the server serves an export directory
+(:mod:`dashboard.exports`): the button writes the file, and a Bokeh ``CustomJS``
+on a carrier model makes the browser fetch ``exports/<name>``.  Otherwise it is a
+websocket ``FileDownload``.
+"""
 
 from __future__ import annotations
 
 import io
+import weakref
 
 import numpy as np
 import panel as pn
 import param
+from bokeh.models import CustomJS, Spacer
 
+from ..exports import SessionExports, export_dir
 from ..state import SessionState
 
 NONLINEAR_TRACE_OUTPUTS = ("G_f2", "G_f3", "T_piv", "F_bs1", "F_bs2", "F_bs3", "contact1", "contact2", "contact3", "E_f")
@@ -43,6 +52,26 @@ def csv_rows(table: np.ndarray, digits: int = 7, block: int = 10_000) -> str:
                    for chunk in (table[k:k + block] for k in range(0, table.shape[0], block)))
 
 
+#: Fetches the URL the server put in the carrier's tags: an <a download> click, as a FileDownload does.
+FETCH_JS = """
+const url = carrier.tags.length ? carrier.tags[0] : null;
+if (!url) return;
+const a = document.createElement('a');
+a.href = url; a.download = filename; a.style.display = 'none';
+document.body.appendChild(a); a.click(); a.remove();
+"""
+CSV_NAME = "tandem_ride_traces.csv"
+CSV_LABEL = "Download time traces (CSV)"
+
+
+def _release(ref):
+    def destroyed(session_context):  # the name Bokeh requires
+        view = ref()
+        if view is not None and view.exports is not None:
+            view.exports.clear()
+    return destroyed
+
+
 class ExportView(pn.viewable.Viewer):
     """Export and import controls."""
 
@@ -50,8 +79,18 @@ class ExportView(pn.viewable.Viewer):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename="tandem_ride_traces.csv", color="primary",
-                                                    label="Download time traces (CSV)")
+        directory = export_dir()
+        self.exports = SessionExports(directory) if directory is not None else None
+        if self.exports is None:
+            self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename=CSV_NAME, color="primary", label=CSV_LABEL)
+        else:
+            self.csv_download = pn.widgets.Button(name=CSV_LABEL, color="primary")
+            self.csv_download.on_click(self._prepare_csv)
+            self.carrier = Spacer(width=0, height=0, tags=[])
+            self.carrier.js_on_change("tags", CustomJS(args=dict(carrier=self.carrier, filename=CSV_NAME), code=FETCH_JS))
+            doc = pn.state.curdoc
+            if doc is not None and doc.session_context is not None:
+                doc.on_session_destroyed(_release(weakref.ref(self)))
         self.json_download = pn.widgets.FileDownload(callback=self._json, filename="tandem_ride_parameters.json",
                                                      label="Download parameters (JSON)")
         self.json_upload = pn.widgets.FileInput(accept=".json")
@@ -62,12 +101,33 @@ class ExportView(pn.viewable.Viewer):
     def _csv(self):
         return io.StringIO(traces_csv(self.state.result)) if self.state.result else io.StringIO("")
 
+    def _prepare_csv(self, _event=None) -> None:
+        """Say "Preparing" first (that message leaves now), then write the file on the next tick."""
+        self.csv_download.name, self.csv_download.disabled = "Preparing the CSV …", True
+        doc = pn.state.curdoc
+        if doc is not None and doc.session_context is not None:
+            doc.add_next_tick_callback(self.write_csv)
+        else:
+            self.write_csv()
+
+    def write_csv(self) -> str | None:
+        """Write the traces CSV to the export directory and hand its URL to the browser; returns the URL."""
+        try:
+            if self.state.result is None:
+                return None
+            url = self.exports.write(traces_csv(self.state.result))
+            self.carrier.tags = [url]
+            return url
+        finally:
+            self.csv_download.name, self.csv_download.disabled = CSV_LABEL, False
+
     def _json(self):
         return io.StringIO(self.state.parameters_json())
 
     def __panel__(self):
         return pn.Column(
-            pn.pane.Markdown("### Export"), self.csv_download, self.json_download,
+            pn.pane.Markdown("### Export"), self.csv_download, *([] if self.exports is None else [pn.pane.Bokeh(self.carrier)]),
+            self.json_download,
             pn.pane.Markdown("### Import\n**Parameter JSON**: `{\"parameters\": {name: value}}` as downloaded above, or a flat object."),
             self.json_upload,
             pn.pane.Markdown("**Road CSV**: either `time_s, u1_m, u2_m, u3_m` (height under each axle) or "

@@ -55,11 +55,12 @@ class Server:
 def server(tmp_path_factory):
     port = _free_port()
     log = tmp_path_factory.mktemp("server") / "panel.log"
+    exports = tmp_path_factory.mktemp("exports")  # served as `make run` serves it (dashboard/exports.py)
     fh = open(log, "w")
     proc = subprocess.Popen(
         [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--address", "127.0.0.1",
-         "--port", str(port), f"--allow-websocket-origin=127.0.0.1:{port}"],
-        cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT,
+         "--port", str(port), f"--allow-websocket-origin=127.0.0.1:{port}", "--static-dirs", f"exports={exports}"],
+        cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT, env={**os.environ, "TANDEM_RIDE_EXPORTS": str(exports)},
     )
     url = f"http://127.0.0.1:{port}/app"
     # First wait for the port (cheap), then one warm-up GET with a long timeout. Every GET of /app builds a

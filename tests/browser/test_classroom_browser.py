@@ -119,7 +119,7 @@ def test_typed_seed_out_of_range_says_what_is_allowed(page: Page, server):
 
 
 def test_csv_export_of_a_long_run(page: Page, server):
-    """120 s at 1 ms: the CSV holds all 120,001 rows of both sides (the time it takes is printed, not asserted)."""
+    """120 s at 1 ms: the CSV holds all 120,001 rows of both sides, fetched over HTTP (the time is printed, not asserted)."""
     import time
 
     watch = PageWatch(page)
@@ -132,6 +132,7 @@ def test_csv_export_of_a_long_run(page: Page, server):
         button.click()
     path = info.value.path()
     seconds = time.perf_counter() - started
+    assert "/exports/tandem-ride-" in info.value.url  # plain HTTP from the served directory, not the websocket
     with open(path, encoding="utf-8") as fh:
         header = fh.readline().rstrip("\n").split(",")
         rows = sum(1 for _ in fh)
