@@ -35,7 +35,7 @@ from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
 
-__all__ = ["release", "track", "tracked"]
+__all__ = ["release", "track", "tracked", "when_closed"]
 
 log = logging.getLogger(__name__)
 
@@ -112,3 +112,21 @@ def release(session_context) -> dict:
 
 
 _install()
+
+
+def when_closed(owner, method: str) -> None:
+    """Call ``owner.<method>()`` when the current session closes, holding ``owner`` only weakly.
+
+    Does nothing outside a served session (a notebook, a test without a server document).
+    """
+    doc = pn_state.curdoc
+    if doc is None or doc.session_context is None:
+        return
+    ref = weakref.ref(owner)
+
+    def closed(session_context):  # the parameter name Bokeh requires
+        alive = ref()
+        if alive is not None:
+            getattr(alive, method)()
+
+    doc.on_session_destroyed(closed)

@@ -47,3 +47,37 @@ def test_csv_is_written_to_the_served_directory_and_deleted_with_the_session(mon
 def test_a_missing_directory_falls_back_to_the_websocket(monkeypatch, tmp_path):
     monkeypatch.setenv(ENV, str(tmp_path / "absent"))
     assert export_dir() is None
+
+
+def test_when_closed_calls_back_weakly_on_a_served_session(tmp_path):
+    """The hook both the export and the study view use: it runs on close, and keeps nothing alive."""
+    import gc
+    import weakref
+
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    from dashboard.exports import SessionExports
+    from dashboard.sessions import when_closed
+
+    class Context:  # what a served document has; a bare one has none
+        pass
+
+    context = Context()
+    doc = Document()
+    doc._session_context = lambda: context
+    exports = SessionExports(tmp_path)
+    exports.write("a,b\n")
+    gone = SessionExports(tmp_path)
+    with set_curdoc(doc):
+        when_closed(exports, "clear")
+        when_closed(gone, "clear")
+    gone_ref = weakref.ref(gone)
+    del gone
+    gc.collect()
+    assert gone_ref() is None  # the hook held it weakly
+    for callback in list(doc.callbacks._session_destroyed_callbacks):
+        callback(context)
+    assert exports.files == [] and not list(tmp_path.iterdir())
+    with set_curdoc(Document()):
+        when_closed(exports, "clear")  # no session: nothing registered, no error

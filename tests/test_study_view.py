@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import gc
 import time
-import weakref
 
 import numpy as np
 import pytest
 
 from dashboard.app import App
-from dashboard.views.study import CHUNK_SIZE, MAX_EVALUATIONS, UNCERTAIN, StudyJob, _closer
+from dashboard.views.study import CHUNK_SIZE, MAX_EVALUATIONS, UNCERTAIN, StudyJob
 from dashboard.views.study_plots import fmt
 from model.metrics import METRICS
 from model.study import Study, StudyParameter, pareto_front, run_study
@@ -303,7 +302,7 @@ def test_a_run_keeps_no_view_alive_and_a_closed_session_cancels(app):
     request = view.request(points=(2, 2))
     # a closed session's run stops at its next chunk
     assert view.run()
-    _closer(weakref.ref(view))(None)
+    view._session_closed()  # what dashboard.sessions.when_closed calls when the session closes
     assert view.job is None or view.job.flag.is_set()
     wait_idle(view)
     # a job refers to its view weakly: once the view is gone, the job is cancelled

@@ -9,7 +9,6 @@ websocket ``FileDownload``.
 from __future__ import annotations
 
 import io
-import weakref
 
 import numpy as np
 import panel as pn
@@ -17,6 +16,7 @@ import param
 from bokeh.models import CustomJS, Spacer
 
 from ..exports import SessionExports, export_dir
+from ..sessions import when_closed
 from ..state import SessionState
 
 NONLINEAR_TRACE_OUTPUTS = ("G_f2", "G_f3", "T_piv", "F_bs1", "F_bs2", "F_bs3", "contact1", "contact2", "contact3", "E_f")
@@ -64,14 +64,6 @@ CSV_NAME = "tandem_ride_traces.csv"
 CSV_LABEL = "Download time traces (CSV)"
 
 
-def _release(ref):
-    def destroyed(session_context):  # the name Bokeh requires
-        view = ref()
-        if view is not None and view.exports is not None:
-            view.exports.clear()
-    return destroyed
-
-
 class ExportView(pn.viewable.Viewer):
     """Export and import controls."""
 
@@ -88,9 +80,7 @@ class ExportView(pn.viewable.Viewer):
             self.csv_download.on_click(self._prepare_csv)
             self.carrier = Spacer(width=0, height=0, tags=[])
             self.carrier.js_on_change("tags", CustomJS(args=dict(carrier=self.carrier, filename=CSV_NAME), code=FETCH_JS))
-            doc = pn.state.curdoc
-            if doc is not None and doc.session_context is not None:
-                doc.on_session_destroyed(_release(weakref.ref(self)))
+            when_closed(self.exports, "clear")
         self.json_download = pn.widgets.FileDownload(callback=self._json, filename="tandem_ride_parameters.json",
                                                      label="Download parameters (JSON)")
         self.json_upload = pn.widgets.FileInput(accept=".json")

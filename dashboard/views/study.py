@@ -49,6 +49,7 @@ from model.parameters import SPECS_BY_NAME
 from model.study import Study, StudyParameter, evaluate_designs, pareto_front
 from model.study_analysis import elasticities, monte_carlo_summary, sobol_indices
 
+from ..sessions import when_closed
 from .base import TabView
 from .study_plots import StudyPlots, fmt, method_note, unit_of
 
@@ -268,14 +269,6 @@ def _run_lane(job: StudyJob, lane: int) -> None:
     job.lane_finished(lane, frame, error)
 
 
-def _closer(ref):
-    def closed(session_context):  # the name Bokeh requires
-        view = ref()
-        if view is not None and view.job is not None:
-            view.job.flag.set()
-    return closed
-
-
 class StudyView(TabView):
     """The Design study tab: controls, progress and the plots of the chosen method."""
 
@@ -316,9 +309,7 @@ class StudyView(TabView):
         self.run_button.on_click(lambda _event: self.run())
         self.cancel_button.on_click(lambda _event: self.cancel())
         self.state.param.watch(self.schedule, ["values", "variant_a", "variant_b", "road_class", "speed"])
-        doc = pn.state.curdoc
-        if doc is not None and doc.session_context is not None:  # a closed session cancels its run
-            doc.on_session_destroyed(_closer(weakref.ref(self)))
+        when_closed(self, "_session_closed")
         self._method_changed()
         self.schedule()
         study_pool()
@@ -412,6 +403,11 @@ class StudyView(TabView):
             self._say(f"Not run: {err}", error=True)
             return False
         return True
+
+    def _session_closed(self) -> None:
+        """A closed session's run stops at its next chunk (only the flag: the page is gone)."""
+        if self.job is not None:
+            self.job.flag.set()
 
     def cancel(self) -> None:
         """Stop the running study at its next chunk (its partial results are shown)."""
