@@ -270,7 +270,8 @@ def test_screenshot(page: Page, server):
     assert sum(1 for f in figs if f["drawn"] > 0) >= FIRST_TAB_FIGURES, figs
     page.wait_for_timeout(500)  # let the last frame settle
     SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(SCREENSHOT), full_page=True)
+    # a 1600 x ~3000 px capture can take long while the other test worker loads both cores
+    page.screenshot(path=str(SCREENSHOT), full_page=True, timeout=120_000)
     assert SCREENSHOT.stat().st_size > 50_000
     print(f"\n[browser] screenshot ({page.viewport_size['width']}x{page.viewport_size['height']}) written to {SCREENSHOT}")
 

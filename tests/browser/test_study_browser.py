@@ -253,7 +253,7 @@ def test_study_screenshot(page: Page, server):
     page.wait_for_function(MAP_READY_JS, arg=1600, polling=50, timeout=TIMEOUT_MS)
     page.wait_for_timeout(500)  # let the last frame settle
     target.parent.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(target))
+    page.screenshot(path=str(target), timeout=120_000)  # slow while the other test worker loads both cores
     assert target.stat().st_size > 50_000
     print(f"\n[browser] study screenshot written to {target}")
     watch.check()
