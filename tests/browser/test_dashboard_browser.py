@@ -200,7 +200,7 @@ def visible_figures(page: Page) -> list[dict]:
 #: A page closed (reloaded, tab closed) while the server was writing to it: tornado logs it, nothing is wrong.
 # a message to a page that has just closed: Tornado's or Panel's writer meets the closed socket (benign)
 _CLOSED_SOCKET = re.compile(r"Task exception was never retrieved\nfuture: <Task finished name='[^']*' "
-                            r"coro=<(?:WebSocketProtocol13\.write_message|_dispatch_msgs)\(\).*?"
+                            r"coro=<(?:WebSocketProtocol13\.write_message|_dispatch_msgs)\b.*?"
                             r"tornado\.websocket\.WebSocketClosedError\n", re.S)
 
 
