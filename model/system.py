@@ -208,7 +208,7 @@ class TruckModel:
             When K is singular (``9dof-paper``: its chassis rests on axle 1 alone
             and has no static equilibrium under its own weight).
         """
-        K, f = self.K, self.matrices.gravity_force
+        K = self.K
         if np.linalg.cond(K) > 1e12:
             raise ValueError(
                 f"{self.variant} has no static equilibrium: its stiffness matrix is singular "
