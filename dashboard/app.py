@@ -19,7 +19,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
-from dashboard.sessions import release  # noqa: E402  (imported now: it installs its render hook before any session renders)
+from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
 from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
@@ -184,6 +184,17 @@ def create_app(state: SessionState | None = None) -> pn.template.FastListTemplat
     return App(state, location=location, query=dict(pn.state.session_args) if served else None).template()
 
 
+def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
+    """Build this session's page into the server's current document (what ``panel serve`` runs)."""
+    prepare_process()
+    doc = pn.state.curdoc
+    if doc is None:
+        return create_app().servable(title=title)
+    # Bokeh walks the whole model graph after every root it adds (~10 for the template): walk it once
+    with doc.models.freeze():
+        return create_app().servable(title=title)
+
+
 if __name__.startswith("bokeh"):  # served by `panel serve`
     pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width")
-    create_app().servable(title="Tandem ride")
+    serve()

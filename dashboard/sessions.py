@@ -26,16 +26,18 @@ touches a live session, nor an object that another live document also shows.
 
 from __future__ import annotations
 
+import gc
 import logging
 import threading
 import weakref
 from typing import Any
 
+from bokeh.settings import settings as bokeh_settings
 from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
 
-__all__ = ["release", "track", "tracked", "when_closed"]
+__all__ = ["prepare_process", "release", "track", "tracked", "when_closed"]
 
 log = logging.getLogger(__name__)
 
@@ -130,3 +132,27 @@ def when_closed(owner, method: str) -> None:
             getattr(alive, method)()
 
     doc.on_session_destroyed(closed)
+
+
+_PREPARED = False
+
+
+def prepare_process() -> None:
+    """Once per server process, before its first session: what makes every later session cheaper.
+
+    - A session allocates ~10^5 objects, enough to start full collections that
+      re-scan every imported module's objects (numba, scipy, bokeh: 0.1-0.2 s each);
+      frozen (``gc.freeze``), those are never scanned again.  Only objects alive now
+      are frozen; called before any session exists, it keeps no session's memory.
+    - Bokeh validates each new document (~10 % of a session's cost).  Every session
+      builds the same kind of page, which tests/test_classroom.py validates with all
+      its tabs built, so the server skips the check.
+    """
+    global _PREPARED
+    with _LOCK:
+        if _PREPARED:
+            return
+        _PREPARED = True
+    bokeh_settings.perform_document_validation.set_value(False)
+    gc.collect()
+    gc.freeze()

@@ -165,3 +165,35 @@ def test_collapsed_parameter_cards_get_their_sliders_when_opened(app):
     assert sliders and all(any(s is w for w in app.controls.widgets.values()) for s in sliders)
     sliders[0].value = sliders[0].value * 1.01 if sliders[0].value else 1.0  # and they drive the state
     assert app.state.result.parameters != create_state().result.parameters
+
+
+def test_the_whole_page_passes_bokehs_document_validation():
+    """The server skips Bokeh's per-session validation (dashboard.sessions.prepare_process): the page must pass it.
+
+    Every tab is built, every parameter card opened and every variant pair shown, so each kind of
+    model a session can hold is checked (missing renderers, bad column references, empty layouts...).
+    """
+    from bokeh.core.validation.check import check_integrity
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    from dashboard.app import TABS
+    from model import VARIANT_NAMES
+
+    doc = Document()
+    with set_curdoc(doc):
+        app = App()
+        for _, attr, _ in TABS:
+            app.view(attr)
+        app.template().server_doc(doc)
+        controls = app.controls.__panel__()  # the sidebar again, with every card open
+        for card in controls:
+            if getattr(card, "collapsed", False):
+                card.collapsed = False
+        doc.add_root(controls.get_root(doc))
+        for variant in VARIANT_NAMES:
+            app.state.param.update(variant_a=variant, variant_b=variant)
+        issues = check_integrity(doc.models)
+    assert len(doc.models) > 500  # the whole page, not an empty document
+    assert not issues.error, issues.error
+    assert not issues.warning, issues.warning

@@ -11,10 +11,11 @@ replaces the three sources' data.
 from __future__ import annotations
 
 import numpy as np
-from bokeh.models import BoxAnnotation, CDSView, ColumnDataSource, FixedTicker, GroupFilter, HoverTool, LegendItem, Range1d, ResetTool
+from bokeh.models import (BoxAnnotation, CDSView, ColumnDataSource, FixedTicker, GroupFilter, HBar, HoverTool, LegendItem, Range1d,
+                          ResetTool)
 from bokeh.plotting import figure
 
-from .style import SLOT_COLORS, add_png_export, outside_legend, set_label, side_name, slot_color
+from .style import SLOT_COLORS, add_glyph, add_png_export, outside_legend, set_label, side_name, slot_color
 
 #: Row of each (slot, axle), top to bottom: A axles 1-3, then B axles 1-3.
 ROWS = {(slot, axle): 5 - 3 * i - (axle - 1) for i, slot in enumerate(("A", "B")) for axle in (1, 2, 3)}
@@ -94,9 +95,10 @@ class ContactStrip:
                              hatch_color=colour, hatch_alpha=0.9)
                 # one source per kind (both sides' intervals), one renderer per side through a filter
                 name = f"contact {kind}" if slot == "A" else f"contact {kind} B"
-                r = self.figure.hbar(y="y", left="left", right="right", source=self.sources[kind],
-                                     view=CDSView(filter=GroupFilter(column_name="side", group=slot)), name=name, **style)
-                proxy = self.figure.hbar(y="y", left="left", right="right", source=proxy_source, name=f"legend {kind} {slot}", **style)
+                r = add_glyph(self.figure, HBar, self.sources[kind], y="y", left="left", right="right",
+                              view=CDSView(filter=GroupFilter(column_name="side", group=slot)), name=name, **style)
+                proxy = add_glyph(self.figure, HBar, proxy_source, y="y", left="left", right="right", name=f"legend {kind} {slot}",
+                                  **style)
                 self.items[(slot, kind)] = LegendItem(label=f"{slot}: {SHORT[kind]}", renderers=[proxy, r])
         self.figure.add_tools(HoverTool(tooltips=[("", "@what"), ("from", "@left{0.000} s"), ("to", "@right{0.000} s")],
                                         renderers=[item.renderers[1] for item in self.items.values()]))

@@ -11,7 +11,7 @@ from __future__ import annotations
 import base64
 
 import numpy as np
-from bokeh.models import ColumnDataSource, CustomAction, CustomJS, HoverTool, Legend, ResetTool
+from bokeh.models import ColumnDataSource, CustomAction, CustomJS, HoverTool, Legend, Line, ResetTool
 from bokeh.plotting import figure
 
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
@@ -163,6 +163,24 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
     return fig
 
 
+def add_glyph(fig, glyph_class, source, *, name: str | None = None, view=None, **kwargs):
+    """``fig.<glyph>(..., source=source)`` without the glyph's selected, unselected and muted copies.
+
+    A figure's glyph methods build the glyph three times, two of a plain renderer's
+    five models; these views never select or mute, so the browser derives those
+    looks itself ("auto").  ``color`` and ``alpha`` set every visual the glyph has,
+    as in the glyph methods; prefixed properties (``line_color``) override them.
+    """
+    props = glyph_class.properties()
+    common = {key: kwargs.pop(key) for key in ("color", "alpha") if key in kwargs}
+    shared = {f"{prefix}{key}": value for key, value in common.items()
+              for prefix in ("line_", "fill_", "hatch_", "text_") if f"{prefix}{key}" in props}
+    renderer = {"name": name} if name is not None else {}
+    if view is not None:
+        renderer["view"] = view
+    return fig.add_glyph(source, glyph_class(**{**shared, **kwargs}), **renderer)
+
+
 def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
     """A thin grey y = 0 line in each figure, from one source (update its x when the run's span changes).
 
@@ -172,7 +190,7 @@ def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
     """
     source = ColumnDataSource(dict(x=[float(x0), float(x1)], y=[0.0, 0.0]))
     for fig in figures:
-        fig.line("x", "y", source=source, color="#9e9e9e", line_width=0.8, name="zero")
+        add_glyph(fig, Line, source, x="x", y="y", line_color="#9e9e9e", line_width=0.8, name="zero")
     return source
 
 

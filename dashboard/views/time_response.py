@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, LegendItem, Range1d
+from bokeh.models import ColumnDataSource, LegendItem, Line, Range1d
 
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
+from .style import (DASH, add_glyph, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
                     slot_color, span_zero_line, zero_line)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
@@ -49,8 +49,8 @@ class TimeResponseView(TabView):
                 for slot in ("A", "B"):  # A/B pairs: one legend row per output
                     src = empty_trace()
                     self.sources[(slot, out)] = src
-                    r = fig.line("x", "y", source=src, color=slot_color(slot, index, len(outputs)), line_dash=DASH[slot],
-                                 line_width=WIDTH[slot], name=f"{slot} {out}")
+                    r = add_glyph(fig, Line, src, x="x", y="y", line_color=slot_color(slot, index, len(outputs)),
+                                  line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
                     item = LegendItem(label=f"{slot}: {out}", renderers=[r])
                     items.append(item)
                     self.items.append((item, slot, out))
@@ -62,7 +62,7 @@ class TimeResponseView(TabView):
             src = empty_trace()
             self.sources[("road", f"u{i}")] = src
             items.append(LegendItem(label=f"u{i}: axle {i}",
-                                    renderers=[road.line("x", "y", source=src, color=colour, line_width=2, name=f"u{i}")]))
+                                    renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
         self.legends.append(outside_legend(road, items, ncols=3))
         self.figures.append(road)
         self.zero = zero_line(self.figures, 0.0, self.state.duration)

@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import Button, ColumnDataSource, CustomJS, DataRange1d, Label, Slider
+from bokeh.models import Button, Circle, ColumnDataSource, CustomJS, DataRange1d, Label, MultiLine, Patches, Scatter, Slider
 from bokeh.plotting import figure
 
 from model.variants import VARIANTS
 
 from ...state import SessionState
-from ..style import add_png_export, set_changed
+from ..style import add_glyph, add_png_export, set_changed
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
                      schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
@@ -150,18 +150,18 @@ class SchematicView(pn.viewable.Viewer):
         add_png_export(fig)
         fig.grid.grid_line_alpha = 0.25
         # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
-        box = fig.scatter("x", "y", source=self.box_source, alpha=0, size=0)
+        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0)
         x_range.renderers = [box]
         y_range.renderers = [box]
         self.renderers = {}
         for group, kind, style in GROUPS:
             src = self.sources[group]
             if kind == "patches":
-                self.renderers[group] = fig.patches("xs", "ys", source=src, **style)
+                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", **style)
             elif kind == "multi_line":
-                self.renderers[group] = fig.multi_line("xs", "ys", source=src, **style)
+                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", **style)
             else:
-                self.renderers[group] = fig.circle("x", "y", radius="r", source=src, **style)
+                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", **style)
         fig.add_layout(self.time_label)
         return fig
 
