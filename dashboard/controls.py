@@ -123,20 +123,28 @@ class Controls(pn.viewable.Viewer):
         except ValueError:
             pass
 
-    def _group(self, group: str):
+    def _group_content(self, group: str) -> list:
         widgets = [with_tooltip(w, tooltip(spec)) for spec, w in zip(PARAMETER_SPECS, self.widgets.values()) if spec.group == group]
-        beam = with_tooltip(self.beam_length, "Walking-beam length; moves s_2 and s_3 symmetrically about the bogie centre s_p.")
-        note = pn.pane.Markdown("Used only by a side whose model is **nonlinear** (leaf and pivot friction, bump stops, "
-                                "tire lift-off); the linear matrices never read these.", styles={"font-size": "8.5pt"}, margin=(0, 5))
-        extra = {"Tandem / walking beam": [beam], "Geometry": [self.distances], "Nonlinear": [note]}.get(group, [])
+        if group == "Tandem / walking beam":
+            return [with_tooltip(self.beam_length, "Walking-beam length; moves s_2 and s_3 symmetrically about the bogie centre s_p."),
+                    *widgets]
+        if group == "Geometry":
+            return [self.distances, *widgets]
+        if group == "Nonlinear":
+            note = pn.pane.Markdown("Used only by a side whose model is **nonlinear** (leaf and pivot friction, bump stops, "
+                                    "tire lift-off); the linear matrices never read these.", styles={"font-size": "8.5pt"}, margin=(0, 5))
+            return [note, *widgets]
+        return widgets
+
+    def _group(self, group: str):
         collapsed = group not in ("Tandem / walking beam",)
-        content = [*extra, *widgets]
-        # a collapsed card gets its sliders when first opened: a new session renders ~250 fewer models
-        card = pn.Card(*([] if collapsed else content), title=group, collapsed=collapsed, sizing_mode="stretch_width")
+        # a collapsed card gets its rows when first opened: a new session builds and renders ~250 fewer models
+        card = pn.Card(*([] if collapsed else self._group_content(group)), title=group, collapsed=collapsed,
+                       sizing_mode="stretch_width")
         if collapsed:
-            def fill(event, card=card, content=content):
+            def fill(event, card=card, group=group):
                 if not event.new and not len(card):
-                    card[:] = content
+                    card[:] = self._group_content(group)
             card.param.watch(fill, "collapsed")
         return card
 

@@ -51,12 +51,13 @@ class SessionExports:
         self.directory = directory
         self.files: list[Path] = []
 
-    def write(self, text: str, suffix: str = ".csv") -> str:
-        """Write ``text`` to a new file; returns its URL relative to the app's page (``exports/<name>``)."""
+    def write(self, content: str | bytes, suffix: str = ".csv") -> str:
+        """Write ``content`` (text is written as UTF-8) to a new file; returns its URL relative to the app's page
+        (``exports/<name>``)."""
         self.clear()  # one export per session on disk at a time
         _remove_stale(self.directory)
         path = self.directory / f"tandem-ride-{secrets.token_urlsafe(16)}{suffix}"
-        path.write_text(text, encoding="utf-8")
+        path.write_bytes(content.encode("utf-8") if isinstance(content, str) else content)
         self.files.append(path)
         return f"{ROUTE}/{path.name}"
 

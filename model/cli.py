@@ -11,6 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from .parameters import TruckParameters
+from .csv_format import format_rows
 from .road import Bump, RandomRoad, axle_positions, load_road_csv, time_grid
 from .nonlinear import simulate_nonlinear
 from .solver import simulate
@@ -91,9 +92,8 @@ def _simulate(args) -> int:
     data = np.column_stack([t, r.outputs(names)])
     fh = sys.stdout if args.out == "-" else open(args.out, "w", newline="")
     try:
-        writer = csv.writer(fh)
-        writer.writerow(["t"] + names)
-        writer.writerows(np.char.mod("%.9g", data).tolist())
+        csv.writer(fh, lineterminator="\n").writerow(["t"] + names)
+        fh.write(format_rows(data, digits=9).decode("ascii"))
     finally:
         if fh is not sys.stdout:
             fh.close()

@@ -225,7 +225,7 @@ def test_tire_view_and_static_loads(app):
 
 def test_export_csv_and_json_roundtrip(app):
     """The CSV holds the full-resolution traces; the parameter JSON loads back into a session."""
-    text = traces_csv(app.state.result)
+    text = traces_csv(app.state.result).decode("utf-8")
     header = text.splitlines()[0].split(",")
     data = np.loadtxt(text.splitlines()[1:], delimiter=",")
     t, r = direct("9dof")
@@ -419,7 +419,7 @@ def test_same_variant_on_both_sides(app):
     assert "9dof nonlinear" in app.comfort.metrics.object and "(its linear model)" in app.frequency.legend.items[1].label["value"]
     rows = app.modes.table.value
     assert {"9dof", "9dof nonlinear"} <= set(rows.variant)
-    header = traces_csv(result).splitlines()[0]
+    header = traces_csv(result).decode("utf-8").splitlines()[0]
     assert "9dof:z_ch [m]" in header and "9dof nonlinear:z_ch [m]" in header and "9dof nonlinear:G_f2 [N]" in header
 
 

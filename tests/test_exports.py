@@ -33,7 +33,7 @@ def test_csv_is_written_to_the_served_directory_and_deleted_with_the_session(mon
     url = view.carrier.tags[0]
     name = url.removeprefix("exports/")
     assert url.startswith("exports/tandem-ride-") and len(name) > 30  # an unguessable name
-    assert (tmp_path / name).read_text(encoding="utf-8") == traces_csv(app.state.result)
+    assert (tmp_path / name).read_bytes() == traces_csv(app.state.result)
     assert view.csv_download.name == CSV_LABEL and not view.csv_download.disabled
     assert not stale.exists() and keep.exists()
     # a second export replaces the first; closing the session deletes it

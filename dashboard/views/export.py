@@ -15,6 +15,8 @@ import panel as pn
 import param
 from bokeh.models import CustomJS, Spacer
 
+from model.csv_format import format_rows
+
 from ..exports import SessionExports, export_dir
 from ..sessions import when_closed
 from ..state import SessionState
@@ -23,8 +25,10 @@ NONLINEAR_TRACE_OUTPUTS = ("G_f2", "G_f3", "T_piv", "F_bs1", "F_bs2", "F_bs3", "
 TRACE_OUTPUTS = ("z_ch", "th_ch", "z_c", "th_c", "z_s", "a_z_s", "z_w1", "z_w2", "z_w3", "th_b", "F_t1", "F_t2", "F_t3")
 
 
-def traces_csv(result) -> str:
-    """Full-resolution time traces of both sides, columns '<side label>:<output>' (a nonlinear side adds its element outputs)."""
+def traces_csv(result) -> bytes:
+    """Full-resolution time traces of both sides as CSV, columns '<side label>:<output>' (a nonlinear side adds
+    its element outputs): UTF-8 (units such as m/s²), numbers with 7 significant digits (float32 precision) as
+    ``"%.7g"`` writes them."""
     columns, names = [result.t], ["t [s]"]
     for i in range(3):
         columns.append(result.u[:, i])
@@ -36,20 +40,7 @@ def traces_csv(result) -> str:
             if out in units:
                 columns.append(vr.simulation[out])
                 names.append(f"{vr.label}:{out} [{units[out]}]")
-    return ",".join(names) + "\n" + csv_rows(np.column_stack(columns))
-
-
-def csv_rows(table: np.ndarray, digits: int = 7, block: int = 10_000) -> str:
-    """CSV text of a float table, ``digits`` significant digits (float32 precision by default).
-
-    One C-level ``%`` per block of rows instead of one per row (np.savetxt):
-    120,001 rows of 29 columns take ~0.8 s instead of ~1.1 s, and 7 digits
-    make the text a quarter smaller than 9.
-    """
-    table = np.asarray(table, dtype=float)
-    row = ",".join([f"%.{digits}g"] * table.shape[1]) + "\n"
-    return "".join((row * len(chunk)) % tuple(chunk.ravel().tolist())
-                   for chunk in (table[k:k + block] for k in range(0, table.shape[0], block)))
+    return (",".join(names) + "\n").encode("utf-8") + format_rows(np.column_stack(columns), digits=7)
 
 
 #: Fetches the URL the server put in the carrier's tags: an <a download> click, as a FileDownload does.
@@ -89,7 +80,7 @@ class ExportView(pn.viewable.Viewer):
         self.road_upload.param.watch(lambda e: e.new and self.state.load_road_csv(e.new), "value")
 
     def _csv(self):
-        return io.StringIO(traces_csv(self.state.result)) if self.state.result else io.StringIO("")
+        return io.BytesIO(traces_csv(self.state.result) if self.state.result else b"")
 
     def _prepare_csv(self, _event=None) -> None:
         """Say "Preparing" first (that message leaves now), then write the file on the next tick."""
