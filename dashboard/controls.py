@@ -21,6 +21,18 @@ def _nice_step(lo: float, hi: float) -> float:
     return 10 ** math.floor(math.log10(raw)) if raw > 0 else 0.01
 
 
+class QuickSlider(pn.widgets.FloatSlider):
+    """A FloatSlider whose moves reach the server's callbacks after 10 ms instead of Panel's 50 ms.
+
+    Panel waits ``_debounce`` ms after a browser change before processing it, so that
+    a burst (a drag) becomes one update.  Messages that arrive while a solve runs are
+    merged anyway (they wait in the socket and are read together), so 10 ms still
+    merges a drag, and a key press is answered 40 ms sooner.
+    """
+
+    _debounce = 10
+
+
 def parameter_widget(spec) -> pn.widgets.FloatSlider:
     """The slider of one truck parameter.
 
@@ -29,7 +41,7 @@ def parameter_widget(spec) -> pn.widgets.FloatSlider:
     """
     lo, hi = spec.softbounds or spec.bounds
     symbol = f" ({spec.symbol})" if spec.symbol not in ("-", spec.name) else ""
-    return pn.widgets.FloatSlider(
+    return QuickSlider(
         label=f"{spec.name}{symbol} [{spec.unit}]",
         start=lo,
         end=hi,
@@ -92,7 +104,7 @@ class Controls(pn.viewable.Viewer):
         self.widgets = {spec.name: parameter_widget(spec) for spec in PARAMETER_SPECS}
         for name, w in self.widgets.items():
             w.param.watch(lambda e, name=name: s.set_value(name, e.new), "value")
-        self.beam_length = pn.widgets.FloatSlider(
+        self.beam_length = QuickSlider(
             label="beam length 2·l_Ls = s_3 − s_2 [m]", start=0.6, end=2.5, step=0.01,
             value=s.values["s_3"] - s.values["s_2"], sizing_mode="stretch_width")
         self.beam_length.param.watch(self._beam, "value")
@@ -173,7 +185,7 @@ class Controls(pn.viewable.Viewer):
         )
 
         def slider(name: str, label: str, step: float):
-            widget = pn.widgets.FloatSlider.from_param(s.param[name], label=label, step=step, sizing_mode="stretch_width")
+            widget = QuickSlider.from_param(s.param[name], label=label, step=step, sizing_mode="stretch_width")
             return with_tooltip(widget, s.param[name].doc)
 
         road = pn.Card(

@@ -401,16 +401,23 @@ class SessionState(param.Parameterized):
             return sim
 
         unique = tuple(dict.fromkeys(sides))
+        # a side whose model is unchanged (the slider moved a parameter it does not read) keeps its responses
+        reused = {side: old for side in unique if (old := self._reusable(side, models[side[0]], t, u, prefix)) is not None}
+        for (name, _), old in reused.items():
+            linear[name] = (models[name], old.frequency, old.modes, old.static_loads)
         # the compiled kernels release the GIL: nonlinear runs solve on the pool's threads
         # while this one forms the frequency responses and modes
-        futures = [_SOLVER_POOL.submit(run, side) for side in unique if side[1] == "nonlinear"]
+        futures = [_SOLVER_POOL.submit(run, side) for side in unique if side[1] == "nonlinear" and side not in reused]
         for name, model in models.items():
+            if name in linear:
+                continue
             freq = model.frequency_response(FREQUENCIES_HZ, FREQUENCY_OUTPUTS, speed=self.speed)
             if not np.all(np.isfinite(freq.combined)):
                 raise ArithmeticError(f"{name}: the frequency response is not finite for these parameters")
             linear[name] = (model, freq, model.modes(), static_axle_loads(model))
         done = iter(f.result() for f in futures)
-        sims = [next(done) if kind == "nonlinear" else run((name, kind)) for name, kind in unique]
+        sims = [reused[side].simulation if side in reused else next(done) if side[1] == "nonlinear" else run(side)
+                for side in unique]
         for (name, kind), sim in zip(unique, sims):
             key = side_label(name, kind)
             if not all(np.all(np.isfinite(y)) for y in sim._cache.values()):
@@ -419,6 +426,16 @@ class SessionState(param.Parameterized):
             variants[key] = VariantResult(name, model, sim, freq, modes, statics, key, kind == "nonlinear")
         order = (side_label(*sides[0]), side_label(*sides[1]))
         return Result(parameters.values(), t, u, variants, order, float(self.speed), road, label)
+
+    def _reusable(self, side: tuple[str, str], model, t: np.ndarray, u: np.ndarray, prefix: str) -> VariantResult | None:
+        """The shown result's side ``side`` when it was solved for the same run and an equivalent model, else None."""
+        last = self.result
+        old = last.variants.get(side_label(*side)) if last is not None else None
+        if (old is None or last.speed != float(self.speed) or last.t.shape != t.shape or not np.array_equal(last.t, t)
+                or not np.array_equal(last.u, u) or not old.model.equivalent(model)):
+            return None
+        names = [prefix + d for d in model.dofs]  # the traces this quantity draws are already formed
+        return old if all(n in old.simulation._cache for n in names) else None
 
     # -- comfort and loads (computed on demand: they are not needed for every slider move) --
     def comfort(self) -> dict:

@@ -81,6 +81,34 @@ def test_slider_change_resolves_both_variants(app):
     assert_trace_matches(app.time_response.sources[("A", "z_ch")], t, r8["z_ch"])
 
 
+def test_a_side_the_change_does_not_reach_keeps_its_responses(app):
+    """k_Ls is not in the 8dof model: side A's solve is reused (the same objects), side B's is new, and both equal
+    the model called directly; a changed run (speed) or a parameter of the 8dof model re-solves side A."""
+    before = app.state.result
+    app.controls.widgets["k_Ls"].value = 6e5
+    after = app.state.result
+    assert after.a.simulation is before.a.simulation and after.a.frequency is before.a.frequency
+    assert after.b.simulation is not before.b.simulation
+    for side, variant, changes in ((after.a, "8dof", {}), (after.b, "9dof", {"k_Ls": 6e5})):
+        t, r = direct(variant, **changes)
+        np.testing.assert_allclose(side.simulation["z_ch"], r["z_ch"], rtol=1e-9, atol=1e-12 * np.abs(r["z_ch"]).max())
+    app.controls.widgets["k_s2"].value = 1.1 * app.state.values["k_s2"]  # read by the 8dof model only
+    assert app.state.result.a.simulation is not after.a.simulation
+    assert app.state.result.b.simulation is after.b.simulation
+    app.state.speed = 6.0
+    assert app.state.result.b.simulation is not after.b.simulation
+
+
+def test_model_equivalence_follows_the_parameters_a_variant_reads():
+    base = TruckParameters()
+    other_beam = TruckParameters(k_Ls=2 * base.k_Ls)
+    assert build_model(base, "8dof").equivalent(build_model(other_beam, "8dof"))
+    assert not build_model(base, "9dof").equivalent(build_model(other_beam, "9dof"))
+    assert not build_model(base, "8dof").equivalent(build_model(TruckParameters(k_s2=2 * base.k_s2), "8dof"))
+    assert not build_model(base, "8dof").equivalent(build_model(base, "9dof"))
+    assert build_model(base, "9dof").equivalent(build_model(base, "9dof"))
+
+
 def test_quantity_switch_shows_accelerations(app):
     """The acceleration switch plots a_z_s, the model's seat acceleration."""
     app.state.quantity = "acceleration"

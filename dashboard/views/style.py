@@ -11,7 +11,7 @@ from __future__ import annotations
 import base64
 
 import numpy as np
-from bokeh.models import ColumnDataSource, CustomAction, CustomJS, HoverTool, Legend, Line, ResetTool
+from bokeh.models import ColumnDataSource, CustomAction, CustomJS, DataRange1d, HoverTool, Legend, Line, ResetTool
 from bokeh.plotting import figure
 
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
@@ -157,6 +157,7 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
     # the PNG action right after the gestures (before reset), and no logo: on short plots the
     # toolbar overflows into its "⋯" menu from the end
     add_png_export(fig)
+    unsynced_auto_ranges(fig)
     fig.add_tools(ResetTool(), HoverTool(tooltips=[("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")], mode="mouse"))
     fig.toolbar.logo = None
     fig.title.text_font_size = "11pt"
@@ -179,6 +180,18 @@ def add_glyph(fig, glyph_class, source, *, name: str | None = None, view=None, *
     if view is not None:
         renderer["view"] = view
     return fig.add_glyph(source, glyph_class(**{**shared, **kwargs}), **renderer)
+
+
+def unsynced_auto_ranges(fig) -> None:
+    """Keep the browser's automatic ranges in the browser.
+
+    BokehJS fits a DataRange1d to new data and, by default, sends the new start
+    and end back to the server: one message (and an answer) per plot per update,
+    which the server never reads.
+    """
+    for rng in (fig.x_range, fig.y_range):
+        if isinstance(rng, DataRange1d):
+            rng.syncable = False
 
 
 def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
@@ -222,7 +235,10 @@ def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tupl
     yp = np.concatenate([y, np.full(pad, y[-1])]).reshape(buckets, size)
     base = np.arange(buckets) * size
     i_min, i_max = base + yp.argmin(axis=1), base + yp.argmax(axis=1)
-    idx = np.unique(np.minimum(np.concatenate([i_min, i_max, [0, n - 1]]), n - 1))
+    # each bucket's two samples in time order: the indices come out sorted, repeats only side by side
+    pairs = np.minimum(np.stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)], axis=1).ravel(), n - 1)
+    idx = np.concatenate([[0], pairs, [n - 1]])
+    idx = idx[np.concatenate([[True], idx[1:] != idx[:-1]])]
     return t[idx].astype(np.float32), y[idx].astype(np.float32)
 
 

@@ -25,6 +25,22 @@ PLOTS = (
 _UNITS = {"": ("m", "rad"), "v_": ("m/s", "rad/s"), "a_": ("m/s²", "rad/s²")}
 
 
+def fit_y_range(y_range: Range1d, columns, padding: float = 0.05) -> None:
+    """Fit a y range to the data of its lines and to y = 0, ``padding`` of the span on each side.
+
+    Fitted here, in the same message as the data, instead of by a DataRange1d in
+    the browser: a DataRange1d repaints its plot twice per update (once for the
+    data, once for its new range), and these plots all change together.
+    """
+    lo = min([0.0, *(float(np.min(c)) for c in columns if len(c))])
+    hi = max([0.0, *(float(np.max(c)) for c in columns if len(c))])
+    span = hi - lo
+    pad = padding * span if span > 0 else 1.0  # all zero (a DOF neither side has): any range shows the zero line
+    start, end = lo - pad, hi + pad
+    if (y_range.start, y_range.end) != (start, end):
+        y_range.update(start=start, end=end, reset_start=start, reset_end=end)
+
+
 def y_label(output: str, prefix: str) -> str:
     linear, angular = _UNITS[prefix]
     return f"{prefix}{output} [{angular if output.startswith('th') else linear}]"
@@ -43,7 +59,8 @@ class TimeResponseView(TabView):
         #: (LegendItem, slot, DOF output) of every side's line: renamed from each result
         self.items: list[tuple[LegendItem, str, str]] = []
         for title, outputs in PLOTS:
-            fig = make_figure(title, outputs[0], x_range=self.x_range, height=240 if len(outputs) == 1 else 300)
+            fig = make_figure(title, outputs[0], x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
+                              height=240 if len(outputs) == 1 else 300)
             items = []
             for index, out in enumerate(outputs):
                 for slot in ("A", "B"):  # A/B pairs: one legend row per output
@@ -56,7 +73,8 @@ class TimeResponseView(TabView):
                     self.items.append((item, slot, out))
             self.legends.append(outside_legend(fig, items, ncols=2))
             self.figures.append(fig)
-        road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, height=240)
+        road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
+                           height=240)
         items = []
         for i, colour in enumerate(ROAD_COLORS, start=1):
             src = empty_trace()
@@ -65,6 +83,9 @@ class TimeResponseView(TabView):
                                     renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
         self.legends.append(outside_legend(road, items, ncols=3))
         self.figures.append(road)
+        #: the source keys drawn in each figure above (its y range is fitted to them here, not in the browser)
+        self._figure_sources = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
+        self._figure_sources.append([("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)])
         self.zero = zero_line(self.figures, 0.0, self.state.duration)
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
@@ -95,6 +116,8 @@ class TimeResponseView(TabView):
                 set_label(item, f"{side_name(slot, vr)}: {prefix}{out}{missing}")
             for fig, (title, outputs) in zip(self.figures, PLOTS):
                 fig.yaxis.axis_label = y_label(outputs[0], prefix)
+            for fig, keys in zip(self.figures, self._figure_sources):
+                fit_y_range(fig.y_range, [self.sources[key].data["y"] for key in keys])
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
             span_zero_line(self.zero, result.t)

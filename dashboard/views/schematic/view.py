@@ -140,7 +140,8 @@ class SchematicView(pn.viewable.Viewer):
 
     # -- figure --------------------------------------------------------------
     def _make_figure(self):
-        x_range, y_range = DataRange1d(range_padding=0.02), DataRange1d(range_padding=0.02)
+        # fitted in the browser, never sent back (see style.unsynced_auto_ranges)
+        x_range, y_range = DataRange1d(range_padding=0.02, syncable=False), DataRange1d(range_padding=0.02, syncable=False)
         fig = figure(name="side view", height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
                      x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
                      toolbar_location="right", title="", x_axis_label="−s: distance ahead of the front axle (m) → driving direction",
@@ -232,7 +233,9 @@ class SchematicView(pn.viewable.Viewer):
                 self.jacobian_source.data = _sparse(np.zeros((0, 0)))
             # per frame only the DOFs and u1..u3: the road samples are read in the browser from the profile
             sent = draw.n_cols - draw.road_s.size if draw is not None else 0
-            self.frames_source.data = {"f": np.ascontiguousarray(frames.values[:, :sent]).ravel() if n else np.zeros(0, np.float32)}
+            # unchanged frames (the drawn side's solve was reused) are not sent again; meta's push redraws anyway
+            set_changed(self.frames_source, {"f": np.ascontiguousarray(frames.values[:, :sent]).ravel() if n
+                                             else np.zeros(0, np.float32)})
             road_on = n and draw.road_s.size and frames.profile.size
             set_changed(self.road_source, {"h": frames.profile if road_on else np.zeros(0, np.float32)})
             set_changed(self.road_s_source, {"s": draw.road_s.astype(np.float32) if road_on else np.zeros(0, np.float32),

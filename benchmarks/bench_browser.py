@@ -1,0 +1,172 @@
+"""What a student feels in the browser: key press -> plot, opening a tab, the traces CSV.
+
+Serves the dashboard with ``panel serve`` (as ``make run`` does, with the export
+directory) and drives headless Debian Chromium through Playwright (never
+``playwright install``: /usr/bin/chromium).  Each measure is repeated and its
+median printed against the issue's goal:
+
+- key press -> plot: one ArrowRight on the k_Ls slider handle, from the keydown to
+  the first animation frame after the new "B z_ch" trace arrived (BokehJS paints
+  a changed plot in the next frame), one press at a time on an idle page;
+- tab opening: a click on a tab header until its plots are drawn and the server is idle;
+- the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser.
+
+    python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 CSV exports
+    python benchmarks/bench_browser.py --presses 41 --csv 0
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from playwright.sync_api import sync_playwright
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_serve import PanelServer  # noqa: E402
+
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+GOAL_KEY_MS = 150.0
+GOAL_CSV_S = 1.0
+GOAL_TAB_MS = 1000.0  # not an issue goal: what a class would call instant enough for a tab
+TABS = ("Tire loads", "Frequency response", "Ride comfort & loads", "Modes")
+
+READY_JS = """() => { const d = window.Bokeh && Bokeh.documents && Bokeh.documents[0];
+  return !!(d && d.is_idle && d.get_model_by_name('B z_ch')); }"""
+IDLE_JS = "() => document.querySelectorAll('.loader.spin').length === 0"
+#: keydown time, time the trace's data changed, and the next animation frame after it (painted)
+PROBE_JS = """(name) => {
+  const src = Bokeh.documents[0].get_model_by_name(name).data_source;
+  const sum = () => { const y = src.data.y; let s = 0; for (let i = 0; i < y.length; i++) s += y[i] * y[i]; return s; };
+  const probe = {base: sum(), t_input: null, t_change: null, t_paint: null};
+  window.__probe = probe;
+  document.addEventListener('keydown', () => { if (probe.t_input === null) probe.t_input = performance.now(); },
+                            {capture: true, once: true});
+  const tick = () => {
+    if (probe.t_change === null && sum() !== probe.base) {
+      probe.t_change = performance.now();
+      requestAnimationFrame(() => requestAnimationFrame(() => { probe.t_paint = performance.now(); }));
+      return;
+    }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}"""
+#: (over Playwright's shadow-piercing locator) marks the figures there now; NEW_DRAWN_JS: an unmarked one drew
+MARK_JS = "(els) => els.forEach((e) => { e.dataset.seen = '1'; })"
+NEW_DRAWN_JS = """(els) => els.some((f) => {
+  if (f.dataset.seen) return false;
+  const canvases = [];
+  const walk = (root) => { for (const el of root.querySelectorAll('*')) {
+    if (el.tagName === 'CANVAS') canvases.push(el);
+    if (el.shadowRoot) walk(el.shadowRoot);
+  } };
+  walk(f.shadowRoot || f);
+  for (const c of canvases) {
+    if (!c.width || !c.height) continue;
+    const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let drawn = 0;
+    for (let i = 3; i < px.length; i += 4 * 7) { if (px[i] !== 0 && ++drawn > 50) return true; }
+  }
+  return false;
+})"""
+
+
+def key_latencies(page, presses: int) -> tuple[list[float], list[float]]:
+    handle = page.locator(".bk-Slider").filter(has=page.locator(".bk-slider-title", has_text="k_Ls")).locator(".noUi-handle")
+    handle.scroll_into_view_if_needed()
+    changed, painted = [], []
+    for k in range(presses):
+        page.evaluate(PROBE_JS, "B z_ch")
+        handle.focus()
+        handle.press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
+        page.wait_for_function("() => window.__probe.t_paint !== null", timeout=30_000)
+        probe = page.evaluate("() => window.__probe")
+        changed.append(probe["t_change"] - probe["t_input"])
+        painted.append(probe["t_paint"] - probe["t_input"])
+        page.wait_for_function(IDLE_JS, timeout=30_000)
+        page.wait_for_timeout(150)
+    return changed[1:], painted[1:]  # the first press also warms the page's code paths
+
+
+def tab(page, title: str):
+    return page.locator(".bk-tab", has_text=re.compile("^" + re.escape(title) + "$"))
+
+
+def tab_open_ms(page, title: str) -> float:
+    page.locator(".bk-Figure").evaluate_all(MARK_JS)
+    t0 = time.perf_counter()
+    tab(page, title).click()
+    while not page.locator(".bk-Figure:visible").evaluate_all(NEW_DRAWN_JS):
+        if time.perf_counter() - t0 > 60:
+            raise TimeoutError(f"the {title} tab drew no plot in 60 s")
+        page.wait_for_timeout(10)
+    page.wait_for_function(IDLE_JS, timeout=60_000)
+    page.wait_for_function(READY_JS, timeout=60_000)
+    return 1e3 * (time.perf_counter() - t0)
+
+
+def csv_seconds(page) -> float:
+    button = page.get_by_text("Download time traces (CSV)")
+    button.wait_for(timeout=60_000)
+    with page.expect_download(timeout=120_000) as info:
+        t0 = time.perf_counter()
+        button.click()
+    path = info.value.path()
+    seconds = time.perf_counter() - t0
+    rows = sum(1 for _ in open(path, "rb")) - 1
+    assert rows == 120_001, rows
+    return seconds
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--presses", type=int, default=21)
+    parser.add_argument("--csv", type=int, default=3, help="CSV exports (0: none)")
+    args = parser.parse_args()
+    exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
+    os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
+    server = PanelServer(extra=("--static-dirs", f"exports={exports}"))
+    rows = []
+    try:
+        server.wait_listening()
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True,
+                                         args=["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"])
+            page = browser.new_page(viewport={"width": 1600, "height": 1000}, accept_downloads=True)
+            page.goto(server.url)
+            page.wait_for_function(READY_JS, timeout=120_000)
+            page.wait_for_function(IDLE_JS, timeout=60_000)
+            changed, painted = key_latencies(page, args.presses)
+            med = statistics.median(painted)
+            rows.append(("key press -> plot painted (k_Ls)", f"median {med:.0f} ms, p90 {sorted(painted)[int(0.9 * (len(painted) - 1))]:.0f} ms "
+                         f"(data in {statistics.median(changed):.0f} ms), n={len(painted)}", f"<= {GOAL_KEY_MS:.0f} ms", med / GOAL_KEY_MS))
+            for title in TABS:
+                ms = tab_open_ms(page, title)
+                rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
+            if args.csv:
+                page.goto(server.url + "?duration=120&dt=0.001&tab=files")
+                page.get_by_text("Download time traces (CSV)").wait_for(timeout=120_000)
+                page.wait_for_function(IDLE_JS, timeout=60_000)
+                times = [csv_seconds(page) for _ in range(args.csv)]
+                med = statistics.median(times)
+                rows.append(("traces CSV, 120,001 rows", f"median {med:.2f} s ({', '.join(f'{t:.2f}' for t in times)})",
+                             f"<= {GOAL_CSV_S:.0f} s", med / GOAL_CSV_S))
+            browser.close()
+    finally:
+        server.stop()
+    print(f"headless Chromium, panel serve on one process, 2 cores (load average {os.getloadavg()[0]:.2f})")
+    print(f"{'measure':38s} {'measured':58s} {'goal':10s} {'ratio':>6s}  verdict")
+    for name, measured, goal, ratio in rows:
+        print(f"{name:38s} {measured:58s} {goal:10s} {ratio:6.2f}  {'OK' if ratio <= 1 else 'MISSED'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
