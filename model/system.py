@@ -181,7 +181,7 @@ class TruckModel:
         k_Ls): a caller can then reuse this model's responses for ``other``.
         """
         return (isinstance(other, TruckModel) and other.variant == self.variant
-                and _same_content(self.matrices, other.matrices) and _same_content(self.outputs, other.outputs))
+                and same_content(self.matrices, other.matrices) and same_content(self.outputs, other.outputs))
 
     # -- outputs ---------------------------------------------------------------
     def _build_outputs(self) -> OutputSet:
@@ -240,19 +240,19 @@ class TruckModel:
         return frequency_response(self, f_hz, outputs=outputs, speed=speed)
 
 
-def _same_content(a, b) -> bool:
-    """Exact equality through dataclasses, mappings, sequences and arrays (shape, dtype and every value)."""
+def same_content(a, b) -> bool:
+    """Exact equality through dataclasses, mappings, sequences and arrays (shape, dtype and every value; NaN ≠ NaN)."""
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape and a.dtype == b.dtype
                 and np.array_equal(a, b))
     if type(a) is not type(b):
         return False
     if hasattr(a, "__dataclass_fields__"):
-        return all(_same_content(getattr(a, f), getattr(b, f)) for f in a.__dataclass_fields__)
+        return all(same_content(getattr(a, f), getattr(b, f)) for f in a.__dataclass_fields__)
     if isinstance(a, dict):
-        return a.keys() == b.keys() and all(_same_content(a[k], b[k]) for k in a)
+        return a.keys() == b.keys() and all(same_content(a[k], b[k]) for k in a)
     if isinstance(a, (tuple, list)):
-        return len(a) == len(b) and all(_same_content(x, y) for x, y in zip(a, b))
+        return len(a) == len(b) and all(same_content(x, y) for x, y in zip(a, b))
     return a == b
 
 

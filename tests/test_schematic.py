@@ -638,3 +638,22 @@ def test_glyph_sources_keep_their_length_across_variants():
                 assert np.all(np.isnan(d["x"][n:]))
     assert len(lengths) == 1, lengths
     assert capacity["beam"] >= 1 and len(glyph_data(drawing(values, "8dof"))["beam"]["vi"]) == 0  # 8dof: no beam, padded
+
+
+def test_a_slider_the_drawn_side_does_not_read_sends_nothing_and_frames_stay_true():
+    """The side view draws side B (9dof): k_s2 (8dof's rear suspension only) leaves its solve and drawing as they
+    are, so nothing is pushed; k_Ls (the walking beam) redraws.  Either way the frames shown are the result's."""
+    from dashboard.views.schematic.frames import schematic_frames
+
+    state = create_state()
+    view = SchematicView(state=state)
+    assert view.variant == state.result.order[1] == "9dof"
+    pushes = view._pushes
+    state.values = {**state.values, "k_s2": 1.3 * state.values["k_s2"]}
+    assert view._pushes == pushes
+    np.testing.assert_array_equal(view.frames.values, schematic_frames(state.result, view.variant)[1].values)
+    before = view.frames.values.copy()
+    state.values = {**state.values, "k_Ls": 1.3 * state.values["k_Ls"]}
+    assert view._pushes == pushes + 1
+    np.testing.assert_array_equal(view.frames.values, schematic_frames(state.result, view.variant)[1].values)
+    assert not np.array_equal(view.frames.values, before)

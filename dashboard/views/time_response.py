@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, LegendItem, Line, Range1d
+from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d
 
 from .base import TabView
 from .contact_strip import ContactStrip
@@ -25,12 +25,26 @@ PLOTS = (
 _UNITS = {"": ("m", "rad"), "v_": ("m/s", "rad/s"), "a_": ("m/s²", "rad/s²")}
 
 
+#: Fits a plot's y range to its lines (``sources``) and y = 0 in the browser, as :func:`fit_y_range` does.
+FIT_Y_JS = """
+let lo = 0, hi = 0;
+for (const source of sources) {
+  const y = source.data.y;
+  for (let i = 0; i < y.length; i++) { const v = y[i]; if (v < lo) lo = v; if (v > hi) hi = v; }
+}
+const span = hi - lo, pad = span > 0 ? padding * span : 1.0;
+const start = lo - pad, end = hi + pad;
+if (y_range.start !== start || y_range.end !== end) y_range.setv({start: start, end: end, reset_start: start, reset_end: end});
+"""
+
+
 def fit_y_range(y_range: Range1d, columns, padding: float = 0.05) -> None:
     """Fit a y range to the data of its lines and to y = 0, ``padding`` of the span on each side.
 
-    Fitted here, in the same message as the data, instead of by a DataRange1d in
-    the browser: a DataRange1d repaints its plot twice per update (once for the
-    data, once for its new range), and these plots all change together.
+    Here for the page's first data; after that the browser fits it (:data:`FIT_Y_JS`)
+    as each update arrives.  Not a DataRange1d: it repaints its plot twice per update
+    (once for the data, once for its new range), and these plots all change together;
+    nor the server: its 28 range changes per update cost more than the traces.
     """
     lo = min([0.0, *(float(np.min(c)) for c in columns if len(c))])
     hi = max([0.0, *(float(np.max(c)) for c in columns if len(c))])
@@ -86,6 +100,12 @@ class TimeResponseView(TabView):
         #: the source keys drawn in each figure above (its y range is fitted to them here, not in the browser)
         self._figure_sources = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
         self._figure_sources.append([("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)])
+        self._fitted = False
+        for fig, keys in zip(self.figures, self._figure_sources):
+            fig.y_range.syncable = False  # fitted in the browser: nothing to send back
+            fit = CustomJS(args=dict(y_range=fig.y_range, sources=[self.sources[key] for key in keys], padding=0.05), code=FIT_Y_JS)
+            for key in keys:
+                self.sources[key].js_on_change("data", fit)
         self.zero = zero_line(self.figures, 0.0, self.state.duration)
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
@@ -116,8 +136,10 @@ class TimeResponseView(TabView):
                 set_label(item, f"{side_name(slot, vr)}: {prefix}{out}{missing}")
             for fig, (title, outputs) in zip(self.figures, PLOTS):
                 fig.yaxis.axis_label = y_label(outputs[0], prefix)
-            for fig, keys in zip(self.figures, self._figure_sources):
-                fit_y_range(fig.y_range, [self.sources[key].data["y"] for key in keys])
+            if not self._fitted:  # the first data, in the page as it is sent; then the browser fits (FIT_Y_JS)
+                self._fitted = True
+                for fig, keys in zip(self.figures, self._figure_sources):
+                    fit_y_range(fig.y_range, [self.sources[key].data["y"] for key in keys])
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
             span_zero_line(self.zero, result.t)

@@ -19,12 +19,13 @@ import param
 from bokeh.models import Button, Circle, ColumnDataSource, CustomJS, DataRange1d, Label, MultiLine, Patches, Scatter, Slider
 from bokeh.plotting import figure
 
+from model.system import same_content
 from model.variants import VARIANTS
 
 from ...state import SessionState
 from ..style import add_glyph, add_png_export, set_changed
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
-                     schematic_frames)
+                     result_drawing, schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
 
 __all__ = ["SchematicView", "ANIMATE_JS", "PLAYER_INTERVAL_MS"]
@@ -203,9 +204,17 @@ class SchematicView(pn.viewable.Viewer):
             order = tuple(result.order)
             self.toggle.options = {f"A: {label_of(result, order[0])}": "A", f"B: {label_of(result, order[-1])}": "B"}
             self.variant = self._chosen_variant()
+            # a time response from the same solve (a slider its side does not read) and the same drawing: nothing to redraw
+            solve = result.variants[self.variant].simulation
+            if (self.state.selected_mode is None and self._drawn is not None and self._drawn[0] == self.variant
+                    and self._drawn[1] is solve and same_content(result_drawing(result, self.variant), self.drawing)):
+                return
             draw, frames = schematic_frames(result, self.variant, self.state.selected_mode)
+            self._drawn = (self.variant, solve) if self.state.selected_mode is None else None
         self.drawing, self.frames = draw, frames
         self._push()
+
+    _drawn = None  # what the frames shown were made from (see refresh)
 
     def _push(self) -> None:
         self._pushes += 1
