@@ -9,9 +9,11 @@ variant ("A 8dof: z_ch"); views rename their items from each result with :func:`
 from __future__ import annotations
 
 import base64
+import html
 
 import numpy as np
-from bokeh.models import ColumnDataSource, CustomAction, CustomJS, DataRange1d, HoverTool, Legend, Line, ResetTool
+import panel as pn
+from bokeh.models import ColumnDataSource, CustomAction, CustomJS, DataRange1d, Div, HoverTool, Legend, Line, ResetTool
 from bokeh.plotting import figure
 
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
@@ -20,6 +22,35 @@ DASH = {"A": "solid", "B": "dashed"}
 WIDTH = {"A": 2.0, "B": 2.4}
 #: Resolution factor of the toolbar's PNG export, whatever the screen's devicePixelRatio.
 PNG_SCALE = 2
+
+
+class Caption:
+    """A one-paragraph caption as a plain Bokeh ``Div``: an update sends its text and nothing else.
+
+    A Markdown pane re-renders through Panel's design system and sets its stylesheets
+    again, which makes Bokeh walk the whole document's model graph: ~10 ms of every
+    slider update for one line of text.  ``object`` takes the captions' markdown,
+    which is text with **bold** spans.
+    """
+
+    def __init__(self, text: str = "", margin=(0, 10)):
+        self.div = Div(text="", margin=margin, sizing_mode="stretch_width")
+        self._text = None
+        self.object = text
+
+    @property
+    def object(self) -> str:
+        return self._text
+
+    @object.setter
+    def object(self, text: str) -> None:
+        if text != self._text:
+            self._text = text
+            parts = html.escape(text).split("**")
+            self.div.text = "".join(f"<b>{p}</b>" if i % 2 else p for i, p in enumerate(parts))
+
+    def __panel__(self):
+        return pn.pane.Bokeh(self.div, sizing_mode="stretch_width", margin=0)
 
 
 def color_of(output: str) -> str:

@@ -9,8 +9,8 @@ from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, add_glyph, ROAD_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed, set_label, side_name,
-                    slot_color, span_zero_line, zero_line)
+from .style import (DASH, ROAD_COLORS, WIDTH, Caption, add_glyph, decimate_minmax, empty_trace, make_figure, outside_legend,
+                    set_changed, set_label, side_name, slot_color, span_zero_line, zero_line)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -97,7 +97,7 @@ class TimeResponseView(TabView):
                                     renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
         self.legends.append(outside_legend(road, items, ncols=3))
         self.figures.append(road)
-        #: the source keys drawn in each figure above (its y range is fitted to them here, not in the browser)
+        #: the source keys drawn in each figure above (its y range is fitted to them: here once, then in the browser)
         self._figure_sources = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
         self._figure_sources.append([("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)])
         self._fitted = False
@@ -109,7 +109,7 @@ class TimeResponseView(TabView):
         self.zero = zero_line(self.figures, 0.0, self.state.duration)
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
-        self.caption = pn.pane.Markdown("", margin=(0, 10))
+        self.caption = Caption()
         self.state.param.watch(self.schedule, ["result", "quantity"])
         self.schedule()
 

@@ -290,6 +290,42 @@ def slider_latency_ms(page: Page, label_start: str, key: str, times: int, render
     return probe["t_change"] - probe["t_input"]
 
 
+#: Per time plot (found by its renderers' names): its y range and the extent of its lines' data (y = 0 included).
+Y_FIT_JS = """() => {
+  const d = Bokeh.documents[0], out = [];
+  for (const m of d.all_models) {
+    if (!m.renderers || !m.y_range || !m.renderers.some((r) => /^[AB] /.test(r.name || ''))) continue;
+    let lo = 0, hi = 0;
+    for (const r of m.renderers) {
+      const y = r.data_source && r.data_source.data.y;
+      if (y) for (const v of y) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    }
+    out.push({title: m.title ? m.title.text : '', start: m.y_range.start, end: m.y_range.end, lo: lo, hi: hi});
+  }
+  return out;
+}"""
+
+
+def test_time_plots_refit_their_y_range_to_new_data(page: Page, server):
+    """A 50 % higher bump: every time plot's y range (fitted in the browser) covers its new data, tightly."""
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    old = checksum(page, "A z_ch")
+    press_slider(page, "bump height", "ArrowRight", 10)  # 0.100 -> 0.150 m
+    wait_for_new_checksum(page, "A z_ch", old)
+    wait_server_idle(page)
+    page.wait_for_timeout(200)
+    fits = page.evaluate(Y_FIT_JS)
+    assert len(fits) >= 7, fits
+    for f in fits:
+        span = f["hi"] - f["lo"]
+        assert f["start"] <= f["lo"] and f["end"] >= f["hi"], f  # nothing drawn outside the plot
+        if span > 0:
+            assert f["end"] - f["start"] <= 1.2 * span, f  # and not a stale, wider range
+    watch.check()
+
+
 def test_slider_changes_plots(page: Page, server):
     watch = PageWatch(page)
     received: list[int] = []  # bytes of every websocket frame the page receives
