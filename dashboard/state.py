@@ -28,7 +28,6 @@ from model import (
     RandomRoad,
     TruckParameters,
     axle_positions,
-    build_model,
     load_road_csv,
     random_road_response,
     simulate,
@@ -38,6 +37,7 @@ from model import (
 )
 from model.linearization import METHODS, equivalent_linearization
 from model.modal import light_modes
+from model.system import shared_model
 from model.time_sweep import time_domain_sweep
 from model.comfort import ride_comfort
 from model.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
@@ -390,7 +390,7 @@ class SessionState(param.Parameterized):
         linear: dict[str, tuple] = {}  # variant -> (model, frequency, modes, statics): shared by both models of it
         variants: dict[str, VariantResult] = {}
         prefix = QUANTITY_PREFIX[self.quantity]
-        models = {name: build_model(parameters, name) for name, _ in sides}
+        models = {name: shared_model(parameters, name) for name, _ in sides}
 
         def run(side):
             name, kind = side

@@ -12,6 +12,7 @@ forces; it is an output feedthrough, never integrated.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from functools import cached_property
 from types import MappingProxyType
@@ -24,7 +25,7 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
+__all__ = ["TruckModel", "build_model", "shared_model", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
 
@@ -180,6 +181,8 @@ class TruckModel:
         Parameters the variant does not read may differ (the 8dof variant has no
         k_Ls): a caller can then reuse this model's responses for ``other``.
         """
+        if other is self:
+            return True
         return (isinstance(other, TruckModel) and other.variant == self.variant
                 and same_content(self.matrices, other.matrices) and same_content(self.outputs, other.outputs))
 
@@ -393,3 +396,19 @@ def build_model(parameters: TruckParameters | None = None, variant: str = "9dof"
     check_values(values, variant)
     spec = VARIANTS[variant]
     return TruckModel(values, spec, assemble(spec.elements, spec.dofs, values))
+
+
+def shared_model(parameters: TruckParameters, variant: str = "9dof") -> TruckModel:
+    """:func:`build_model`, built once per distinct design and shared by every caller asking for it.
+
+    A TruckModel is not changed after it is built (its caches fill with values
+    that depend on it alone), so the sessions of a server that show the same
+    design, or a slider move that changes only the road, share one model with its
+    eigen-decomposition and discretizations.  Keeps the 64 designs used last.
+    """
+    return _shared_model(variant, tuple(sorted(parameters.values().items())))
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_model(variant: str, values: tuple) -> TruckModel:
+    return build_model(TruckParameters(**dict(values)), variant)

@@ -532,3 +532,16 @@ def test_8dof_mode_labels_do_not_invent_a_beam():
     """8dof has independent rear axles and no walking beam, so no mode label may call its motion a beam mode."""
     labels = build_model(TruckParameters(), "8dof").modes().labels
     assert not [lab for lab in labels if "beam" in lab], labels
+
+
+def test_shared_model_is_one_object_per_design_and_equals_a_fresh_build():
+    from model.system import shared_model
+
+    base, other = TruckParameters(), TruckParameters(k_Ls=1.5 * TruckParameters().k_Ls)
+    first = shared_model(base, "9dof")
+    assert shared_model(TruckParameters(), "9dof") is first  # equal values: the same model
+    assert shared_model(other, "9dof") is not first and shared_model(base, "8dof") is not first
+    fresh = build_model(base, "9dof")
+    assert first.equivalent(fresh) and fresh.equivalent(first)
+    np.testing.assert_array_equal(first.A, fresh.A)
+    assert not shared_model(other, "9dof").equivalent(fresh)
