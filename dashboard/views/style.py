@@ -19,6 +19,8 @@ from bokeh.plotting import figure
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
 
 DASH = {"A": "solid", "B": "dashed"}
+#: The thin y = 0 reference line of the time plots.
+ZERO_COLOR = "#9e9e9e"
 WIDTH = {"A": 2.0, "B": 2.4}
 #: Resolution factor of the toolbar's PNG export, whatever the screen's devicePixelRatio.
 PNG_SCALE = 2
@@ -234,7 +236,7 @@ def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
     """
     source = ColumnDataSource(dict(x=[float(x0), float(x1)], y=[0.0, 0.0]))
     for fig in figures:
-        add_glyph(fig, Line, source, x="x", y="y", line_color="#9e9e9e", line_width=0.8, name="zero")
+        add_glyph(fig, Line, source, x="x", y="y", line_color=ZERO_COLOR, line_width=0.8, name="zero")
     return source
 
 

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d
+from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, Span
 
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, ROAD_COLORS, WIDTH, Caption, add_glyph, decimate_minmax, empty_trace, make_figure, outside_legend,
-                    set_changed, set_label, side_name, slot_color, span_zero_line, zero_line)
+from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, add_glyph, decimate_minmax, empty_trace, make_figure, outside_legend,
+                    set_changed, set_label, side_name, slot_color)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -106,7 +106,8 @@ class TimeResponseView(TabView):
             fit = CustomJS(args=dict(y_range=fig.y_range, sources=[self.sources[key] for key in keys], padding=0.05), code=FIT_Y_JS)
             for key in keys:
                 self.sources[key].js_on_change("data", fit)
-        self.zero = zero_line(self.figures, 0.0, self.state.duration)
+        for fig in self.figures:  # y = 0 for the eye (the fitted ranges always include it)
+            fig.add_layout(Span(location=0.0, dimension="width", line_color=ZERO_COLOR, line_width=0.8, level="underlay"))
         self.strip = ContactStrip(self.x_range)
         self.figures.append(self.strip.figure)
         self.caption = Caption()
@@ -142,7 +143,6 @@ class TimeResponseView(TabView):
                     fit_y_range(fig.y_range, [self.sources[key].data["y"] for key in keys])
             self.strip.update(result)
             self.x_range.update(start=float(result.t[0]), end=float(result.t[-1]))
-            span_zero_line(self.zero, result.t)
             self.caption.object = (
                 f"**A = {result.a.label}** (blue, solid) vs **B = {result.b.label}** (red, dashed) · {result.road_label} · "
                 f"{result.speed:g} m/s · {result.t.size:,} samples, shown decimated (min/max kept)"
