@@ -21,6 +21,7 @@ Pure numerics: numpy and scipy.
 
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -304,12 +305,61 @@ def _random_sweep_variant(model, speeds, road_class, lo, hi, n_points, route_len
     )
 
 
+def _random_sweep_on(model, road_class, speeds, lo, hi, n_points, route_length, threshold) -> VariantSweep:
+    """:func:`_random_sweep_variant` with the road second, as :func:`_once` calls it."""
+    return _random_sweep_variant(model, speeds, road_class, lo, hi, n_points, route_length, threshold)
+
+
 def _profile_sweep_variant(model, road, speeds, dt, lead_time, settle_time, phase, threshold,
                            record_time=None) -> VariantSweep:
     """One crossing of a distance road at every speed, by FFT, from rest (:mod:`model._sweep_profile`)."""
     c = profile_crossings(model, road, speeds, dt, lead_time, settle_time, phase, record_time)
     return _variant_result(model.variant, speeds, c.a_w, c.a_wf, c.vdv, c.msdv, c.dlc, c.imbalance, c.min_total_load,
                            c.static, threshold, c.record, c.light_share, c.light_modes)
+
+
+#: Sweeps of a variant already computed, newest last: (settings key, model, road, result).  The road is kept so
+#: that an id in a key cannot be reused by another object.  A few dozen designs (a class on one server).
+_SWEEPS: list[tuple] = []
+_SWEEPS_KEPT = 32
+_SWEEPS_LOCK = threading.Lock()
+
+
+def _road_key(road):
+    """A road by value when it is a value (a Bump, a seeded RandomRoad, a class letter), else by identity."""
+    if isinstance(road, RandomRoad) and road.seed is None:
+        return ("id", id(road))  # fresh entropy: equal fields, different roads
+    try:
+        hash(road)
+    except TypeError:  # a ProfileRoad holds arrays
+        return ("id", id(road))
+    return ("value", road)
+
+
+def _once(sweep, model, road, speeds, *args) -> VariantSweep:
+    """``sweep(model, road, speeds, *args)``, computed once per model (by what it computes), road and settings.
+
+    Every session showing a design on a road shares its sweep, and a parameter
+    a variant does not read (k_Ls in 8dof) leaves that variant's sweep as it was
+    (:meth:`~model.system.TruckModel.equivalent`).
+    """
+    key = (sweep.__name__, _road_key(road), tuple(np.asarray(speeds, float).tolist()), args)
+
+    def found(entry) -> bool:
+        k, m, r, _ = entry
+        return k == key and (key[1][0] == "value" or r is road) and (m is model or m.equivalent(model))
+
+    with _SWEEPS_LOCK:
+        hit = next((i for i, entry in enumerate(_SWEEPS) if found(entry)), None)
+        if hit is not None:
+            entry = _SWEEPS.pop(hit)
+            _SWEEPS.append(entry)
+            return entry[3]
+    result = sweep(model, road, speeds, *args)
+    with _SWEEPS_LOCK:
+        _SWEEPS.append((key, model, road, result))
+        del _SWEEPS[:-_SWEEPS_KEPT]
+    return result
 
 
 def speed_sweep(
@@ -439,7 +489,7 @@ def speed_sweep(
         (see :func:`model.modal.check_random_road_damping`).
     """
     from .parameters import TruckParameters
-    from .system import build_model
+    from .system import shared_model
 
     start = time.perf_counter()
     parameters = TruckParameters() if parameters is None else parameters
@@ -450,7 +500,7 @@ def speed_sweep(
         raise ValueError("variants must name at least one variant")
     v = _checks.speeds(np.linspace(2.0, 30.0, 50) if speeds is None else speeds)
     threshold = _checks.positive(comfort_threshold, "comfort_threshold", "m/s²", 100.0)
-    models = {name: build_model(parameters, name) for name in variants}
+    models = {name: shared_model(parameters, name) for name in variants}
 
     if isinstance(road, (str, RandomRoad)):
         if record_time is not None:
@@ -462,7 +512,7 @@ def speed_sweep(
         route = _checks.positive(route_length, "route_length", "m", 1e7)
         kind = "random road"
         results = {
-            name: _random_sweep_variant(m, v, cls, lo, hi, n_points, route, threshold) for name, m in models.items()
+            name: _once(_random_sweep_on, m, cls, v, lo, hi, n_points, route, threshold) for name, m in models.items()
         }
     elif isinstance(road, DistanceRoad):
         dt = _checks.positive(dt, "dt", "s", 0.02)
@@ -475,7 +525,7 @@ def speed_sweep(
             record_time = _checks.number(record_time, "record_time", "s", low=dt, high=MAX_RECORD_TIME)
         route, kind = None, "profile"
         results = {
-            name: _profile_sweep_variant(m, road, v, dt, lead_time, settle_time, weighting_phase, threshold, record_time)
+            name: _once(_profile_sweep_variant, m, road, v, dt, lead_time, settle_time, weighting_phase, threshold, record_time)
             for name, m in models.items()
         }
     elif isinstance(road, TimeRoad):

@@ -457,8 +457,16 @@ def test_one_eigen_decomposition_per_model(monkeypatch):
         np.testing.assert_allclose(md.eigenvalues, m.modes().eigenvalues)
         assert np.all(np.isfinite(fr.combined))
         calls.clear()
+    from model import sweep as sweep_module
+    from model import system
+
+    system._shared_model.cache_clear()  # models and sweeps are shared once built: start from none
+    with sweep_module._SWEEPS_LOCK:
+        sweep_module._SWEEPS.clear()
     speed_sweep(P, ("8dof", "9dof"), [5.0, 10.0], Bump())
     assert len(calls) == 2  # one per swept model
+    speed_sweep(P, ("8dof", "9dof"), [5.0, 10.0], Bump())
+    assert len(calls) == 2  # and none again: the same designs share their models and sweeps
 
 
 def test_transfer_without_eigenvectors_matches_modal_sum():
@@ -473,3 +481,29 @@ def test_transfer_without_eigenvectors_matches_modal_sum():
     solved = transfer(m, s, ("z_ch", "th_ch", "a_z_s", "F_t2"))
     for j in range(solved.shape[1]):  # per output: their units differ
         np.testing.assert_allclose(modal[:, j], solved[:, j], rtol=1e-6, atol=1e-9 * np.abs(solved[:, j]).max())
+
+
+def test_sweeps_are_computed_once_per_design_and_road():
+    """Equal designs on an equal road share a variant's sweep; a parameter only the 9dof reads re-sweeps the 9dof
+    alone; a road given by identity (a profile) is not mistaken for another; a cached sweep equals a fresh one."""
+    from model import sweep as sweep_module
+    from model.sweep import speed_sweep
+
+    speeds = np.linspace(2.0, 20.0, 5)
+    bump = Bump(0.1, 1.0, 1.0, start=5.0)
+    first = speed_sweep(TruckParameters(), ("8dof", "9dof"), speeds, road=bump)
+    again = speed_sweep(TruckParameters(), ("8dof", "9dof"), speeds, road=Bump(0.1, 1.0, 1.0, start=5.0))
+    assert again.results["8dof"] is first.results["8dof"] and again.results["9dof"] is first.results["9dof"]
+    beam = speed_sweep(TruckParameters(k_Ls=1.5 * TruckParameters().k_Ls), ("8dof", "9dof"), speeds, road=bump)
+    assert beam.results["8dof"] is first.results["8dof"] and beam.results["9dof"] is not first.results["9dof"]
+    x = np.linspace(0.0, 30.0, 301)
+    profile_a, profile_b = ProfileRoad(x, 0.05 * np.sin(x)), ProfileRoad(x, 0.05 * np.cos(x))
+    a = speed_sweep(TruckParameters(), ("9dof",), speeds, road=profile_a).results["9dof"]
+    b = speed_sweep(TruckParameters(), ("9dof",), speeds, road=profile_b).results["9dof"]
+    assert not np.allclose(a.a_w, b.a_w)
+    with sweep_module._SWEEPS_LOCK:
+        sweep_module._SWEEPS.clear()
+    fresh = speed_sweep(TruckParameters(), ("8dof", "9dof"), speeds, road=bump)
+    assert fresh.results["9dof"] is not first.results["9dof"]
+    np.testing.assert_array_equal(fresh.results["9dof"].a_w, first.results["9dof"].a_w)
+    np.testing.assert_array_equal(fresh.results["8dof"].dlc, first.results["8dof"].dlc)
