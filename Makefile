@@ -44,11 +44,12 @@ run: env
 test: test-env chromium
 	$(PY) -m pytest -n 2 --dist loadgroup -q
 
-bench: test-env
+bench: test-env chromium
 	$(PY) benchmarks/bench_simulate.py
 	$(PY) benchmarks/bench_nonlinear.py
 	$(PY) benchmarks/bench_dashboard.py
 	$(PY) benchmarks/bench_serve.py --quick
+	$(PY) benchmarks/bench_browser.py --presses 11 --csv 1
 	$(PY) benchmarks/bench_study.py --designs 20000
 
 screenshot: test-env chromium

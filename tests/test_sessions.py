@@ -2,7 +2,7 @@
 its Bokeh document) survives on the server.
 
 A real Panel server runs in a thread of this process (``panel.io.server.get_server``)
-and serves a small wrapper of the real app (``dashboard.app.create_app``) that
+and serves a small wrapper of the real app (``dashboard.app.serve``, as `panel serve` runs it) that
 registers :func:`dashboard.sessions.release`; ``bokeh.client.ClientSession`` opens
 real websocket sessions (the server builds each one's document; the client does not
 pull it: deserializing the document in this process would cost seconds per session).
@@ -32,11 +32,11 @@ WRAPPER = f"""
 import sys
 sys.path.insert(0, {str(ROOT)!r})
 import panel as pn
-from dashboard.app import create_app
+from dashboard.app import serve
 from dashboard.sessions import release
 
 pn.state.on_session_destroyed(release)
-create_app().servable(title="Tandem ride")
+serve()  # as `panel serve dashboard/app.py` builds a page (gc.freeze and one model-graph walk included)
 """
 TIMEOUT = 60.0
 

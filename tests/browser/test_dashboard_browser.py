@@ -341,14 +341,15 @@ def test_slider_changes_plots(page: Page, server):
     expect(title).to_have_text("k_Ls [N/m]: 401k")  # one step of 1,000 N/m
     wait_server_idle(page)
     update_bytes = sum(received)
-    print(f"\n[browser] one slider update sent {update_bytes / 1e3:.0f} KB to the page (the issue asks for <= ~300 KB)")
+    print(f"\n[browser] one slider update sent {update_bytes / 1e3:.0f} KB to the page (goal <= 120 KB; this test fails above 300 KB)")
     assert 0 < update_bytes <= 300_000, f"one update sent {update_bytes} bytes: traces must travel decimated"
     b1 = checksum(page, "B z_ch")
     again = slider_latency_ms(page, "k_Ls", "ArrowRight", 2)
     expect(title).to_have_text("k_Ls [N/m]: 403k")
     wait_server_idle(page)
     print(f"\n[browser] k_Ls slider, key press -> first change of the 'B z_ch' data in the browser: "
-          f"{first:.0f} ms for the page's first change, {again:.0f} ms for a later one (the issue asks for <= 250 ms)")
+          f"{first:.0f} ms for the page's first change, {again:.0f} ms for a later one (to the painted plot, median of many: "
+          f"benchmarks/bench_browser.py)")
 
     b3 = checksum(page, "B z_ch")
     assert b0 != b1 != b3 and b3 != b0, "B z_ch (9dof, uses k_Ls) did not follow the slider"
