@@ -431,8 +431,8 @@ class SessionState(param.Parameterized):
         """The shown result's side ``side`` when it was solved for the same run and an equivalent model, else None."""
         last = self.result
         old = last.variants.get(side_label(*side)) if last is not None else None
-        if (old is None or last.speed != float(self.speed) or last.t.shape != t.shape or not np.array_equal(last.t, t)
-                or not np.array_equal(last.u, u) or not old.model.equivalent(model)):
+        if (old is None or last.speed != float(self.speed) or not np.array_equal(last.t, t) or not np.array_equal(last.u, u)
+                or not old.model.equivalent(model)):
             return None
         names = [prefix + d for d in model.dofs]  # the traces this quantity draws are already formed
         return old if all(n in old.simulation._cache for n in names) else None

@@ -20,7 +20,7 @@ from model.linearization import friction_dampers
 
 from ..state import RMS_OUTPUTS
 from .base import TabView
-from .style import DASH, SLOT_COLORS, make_figure, outside_legend, set_label, side_name, slot_color
+from .style import DASH, SLOT_COLORS, Caption, make_figure, outside_legend, set_label, side_name, slot_color
 
 #: Most points per hysteresis curve (x-y loops cannot be min/max decimated in time).
 MAX_POINTS = 2500
@@ -106,7 +106,7 @@ class HysteresisView(TabView):
             items.append(LegendItem(label=what, renderers=[r]))
             self.lines.append((items[-1], r, what, part, 0))
         outside_legend(self.pivot, items, ncols=1)
-        self.caption = pn.pane.Markdown("", sizing_mode="stretch_width")
+        self.caption = Caption(margin=(5, 10))
         self.linearization = pn.pane.HTML("", sizing_mode="stretch_width")
         self.side_toggle = pn.widgets.RadioButtonGroup.from_param(self.param.side, width=300, button_type="primary",
                                                                   button_style="outline")
