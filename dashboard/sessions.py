@@ -37,6 +37,8 @@ from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
 
+from dashboard import fast_bokeh
+
 __all__ = ["prepare_process", "release", "track", "tracked", "when_closed"]
 
 log = logging.getLogger(__name__)
@@ -147,6 +149,10 @@ def prepare_process() -> None:
     - Bokeh validates each new document (~10 % of a session's cost).  Every session
       builds the same kind of page, which tests/test_classroom.py validates with all
       its tabs built, so the server skips the check.
+    - Bokeh's "expensive error diagnostics" (its words) check the signature of every
+      ``on_change`` callback Panel registers, ~7 % of a session; Panel's are right.
+    - Bokeh recomputes every property default on each read, ~40 % of a session's
+      cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
     """
     global _PREPARED
     with _LOCK:
@@ -154,5 +160,7 @@ def prepare_process() -> None:
             return
         _PREPARED = True
     bokeh_settings.perform_document_validation.set_value(False)
+    bokeh_settings.perform_error_diagnostics.set_value(False)
+    fast_bokeh.install()
     gc.collect()
     gc.freeze()

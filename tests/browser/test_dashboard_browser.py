@@ -469,7 +469,7 @@ def test_tabs_switch(shared, server):
     expect(table).to_contain_text("chassis pitch")
 
     tab("Equations").click()
-    expect(page.get_by_text("DOFs q = [")).to_be_visible()
+    expect(page.get_by_text("DOFs q = [")).to_be_visible(timeout=15000)  # built on first opening: slower under a loaded CI
     expect(page.get_by_role("heading", name=re.compile(r"^9dof: "))).to_be_visible()
 
     tab("Time response").click()

@@ -1,0 +1,209 @@
+"""Bokeh's per-property bookkeeping, memoized: about 40 % of a new session's server CPU.
+
+Building and serializing a Bokeh document reads every property's default many times. Bokeh
+(3.3 to 3.9, ``bokeh/core``) recomputes each one on every read:
+
+- ``Property.themed_default`` merges the class's overridden defaults over its whole MRO
+  (``HasProps._overridden_defaults``), copies the default and validates it (``prepare_value``).
+- ``PropertyDescriptor.has_unstable_default`` runs for every unset property of every new model.
+  It imports a module and inspects the property's type parameters.
+- ``HasProps.themed_values`` runs with every default read. When the model has no theme values
+  (nearly always) it raises and catches two exceptions.
+- ``HasProps.query_properties_with_values(include_defaults=False)`` serializes every model sent
+  to a browser. It reads *every* property's value, computing the defaults above, and only then
+  drops the ones that were never set. Its own comment says "this should happen before get_value()".
+- Two settings (:data:`_PER_MODEL_SETTINGS`) are looked up in the environment for each model.
+
+The defaults depend only on a class and a property, which never change once defined.
+:func:`install` therefore memoizes them: an immutable default is shared, and an empty list or
+dict default is still a new container for each model. It also reads the theme values directly,
+makes the serializer skip unset properties before reading them (a property without a default is
+still read, so that an unset one raises as before), and fixes the two settings at their current
+values. The documents and messages are the same: ``tests/test_fast_bokeh.py`` builds and
+serializes the whole page with and without it and compares. :func:`uninstall` restores Bokeh's
+own functions.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, NamedTuple
+
+from bokeh.core.has_props import HasProps
+from bokeh.core.property.bases import Property
+from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
+from bokeh.core.property.singletons import Undefined
+from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
+from bokeh.settings import settings as bokeh_settings
+
+__all__ = ["install", "installed", "is_installed", "uninstall"]
+
+_IMMUTABLE = (type(None), bool, int, float, str)
+_ORIGINAL: dict[str, Any] = {
+    "overridden_defaults": HasProps.__dict__["_overridden_defaults"],
+    "themed_default": Property.themed_default,
+    "has_unstable_default": PropertyDescriptor.has_unstable_default,
+    "query_properties_with_values": HasProps.query_properties_with_values,
+    "themed_values": HasProps.themed_values,
+}
+_OVERRIDES_BY_CLASS: dict[type, dict[str, Any]] = {}
+_REQUIRED_BY_CLASS: dict[type, frozenset[str]] = {}
+_EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet)
+
+
+class _Fresh(NamedTuple):
+    kind: type
+
+
+def _is_immutable(value: Any) -> bool:
+    kind = type(value)
+    return kind in _IMMUTABLE or (kind is tuple and all(type(item) in _IMMUTABLE for item in value))
+
+
+def _overridden_defaults(cls: type[HasProps]) -> dict[str, Any]:
+    # a class's MRO, and each class's own __overridden_defaults__, are fixed when the class is made
+    try:
+        return _OVERRIDES_BY_CLASS[cls]
+    except KeyError:
+        merged = _OVERRIDES_BY_CLASS[cls] = _ORIGINAL["overridden_defaults"].__func__(cls)
+        return merged
+
+
+def _themed_default(self: Property, cls: type[HasProps], name: str, theme_overrides: dict[str, Any] | None,
+                    *, no_eval: bool = False) -> Any:
+    if theme_overrides is not None and name in theme_overrides:  # a theme's value: Bokeh's own path
+        return _ORIGINAL["themed_default"](self, cls, name, theme_overrides, no_eval=no_eval)
+    cache = self.__dict__.get("_fast_bokeh_defaults")
+    if cache is None:
+        cache = self.__dict__["_fast_bokeh_defaults"] = {}
+    key = (cls, name, no_eval)
+    try:
+        value = cache[key]
+    except KeyError:
+        value = _ORIGINAL["themed_default"](self, cls, name, theme_overrides, no_eval=no_eval)
+        if _is_immutable(value):
+            cache[key] = value
+        elif type(value) in _EMPTY_CONTAINERS and not value:
+            cache[key] = _Fresh(type(value))  # a new empty container for every model, as Bokeh makes
+        return value
+    return value.kind() if type(value) is _Fresh else value
+
+
+def _has_unstable_default(self: PropertyDescriptor, obj: HasProps) -> bool:
+    cache = self.__dict__.get("_fast_bokeh_unstable")
+    if cache is None:
+        cache = self.__dict__["_fast_bokeh_unstable"] = {}
+    cls = type(obj)
+    try:
+        return cache[cls]
+    except KeyError:
+        unstable = cache[cls] = _ORIGINAL["has_unstable_default"](self, obj)
+        return unstable
+
+
+def _required(cls: type[HasProps]) -> frozenset[str]:
+    """The properties of ``cls`` without a default: reading one that is unset raises, as it must."""
+    try:
+        return _REQUIRED_BY_CLASS[cls]
+    except KeyError:
+        names = _REQUIRED_BY_CLASS[cls] = frozenset(
+            name for name, prop in cls.properties(_with_props=True).items() if prop._default is Undefined)
+        return names
+
+
+def _query_properties_with_values(self: HasProps, query: Callable[[PropertyDescriptor[Any]], bool], *,
+                                  include_defaults: bool = True, include_undefined: bool = False) -> dict[str, Any]:
+    if include_defaults:
+        return _ORIGINAL["query_properties_with_values"](self, query, include_defaults=True,
+                                                        include_undefined=include_undefined)
+    # Bokeh's loop with its final filter moved ahead of the read: a property never set, never given
+    # an unstable default and not themed is skipped without computing its default (a property
+    # without a default is still read, so that an unset one raises as in Bokeh)
+    selected = self._property_values.keys() | self._unstable_default_values.keys()
+    themed_values = self.themed_values()
+    themed_keys = set(themed_values) if themed_values is not None else set()
+    selected |= themed_keys
+    required = _required(type(self))
+    result: dict[str, Any] = {}
+    for key in self.properties(_with_props=True):
+        if key not in selected and key not in required:
+            continue
+        descriptor = self.lookup(key)
+        if not query(descriptor):
+            continue
+        try:
+            value = descriptor.get_value(self)
+        except UnsetValueError:
+            if not include_undefined:
+                raise
+            value = Undefined
+        else:
+            if key not in selected:
+                continue
+            if key not in themed_keys and isinstance(value, PropertyValueContainer) \
+                    and key in self._unstable_default_values:
+                continue
+        result[key] = value
+    return result
+
+
+def _themed_values(self: HasProps) -> dict[str, Any] | None:
+    # Bokeh's getattr(self, "__themed_values__", None) raises and catches two AttributeErrors
+    # (through HasProps.__getattr__) for every unthemed model, at every default read
+    return self.__dict__.get("__themed_values__")
+
+
+#: Settings Bokeh reads for every model it creates (``simple_ids``, in ``make_id``) or serializes;
+#: each read looks the environment up (``os.environ``) and the config files.
+_PER_MODEL_SETTINGS = ("simple_ids", "serialize_include_defaults")
+
+
+_FROZEN: set[str] = set()
+
+
+def _freeze_settings() -> None:
+    # a value set in Python takes precedence over the environment: set each to what it resolves to now
+    for name in _PER_MODEL_SETTINGS:
+        setting = getattr(bokeh_settings, name)
+        provenance = getattr(setting, "get_value_with_provenance", None)  # Bokeh >= 3.9
+        if provenance is None or provenance()[1].name != "USER_SET":
+            setting.set_value(setting())
+            _FROZEN.add(name)
+
+
+def install() -> None:
+    """Memoize Bokeh's default look-ups in this process (idempotent); fix the per-model settings."""
+    _freeze_settings()
+    HasProps._overridden_defaults = classmethod(_overridden_defaults)
+    Property.themed_default = _themed_default
+    PropertyDescriptor.has_unstable_default = _has_unstable_default
+    HasProps.query_properties_with_values = _query_properties_with_values
+    HasProps.themed_values = _themed_values
+
+
+def uninstall() -> None:
+    """Restore Bokeh's own functions and settings (and drop the memo)."""
+    HasProps._overridden_defaults = _ORIGINAL["overridden_defaults"]
+    Property.themed_default = _ORIGINAL["themed_default"]
+    PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
+    HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
+    HasProps.themed_values = _ORIGINAL["themed_values"]
+    _OVERRIDES_BY_CLASS.clear()
+    _REQUIRED_BY_CLASS.clear()
+    while _FROZEN:
+        getattr(bokeh_settings, _FROZEN.pop()).unset_value()
+
+
+def is_installed() -> bool:
+    return Property.themed_default is _themed_default
+
+
+@contextmanager
+def installed(enabled: bool = True) -> Iterator[None]:
+    """``with installed(False):`` runs a block with Bokeh's own functions (for comparisons)."""
+    before = is_installed()
+    (install if enabled else uninstall)()
+    try:
+        yield
+    finally:
+        (install if before else uninstall)()

@@ -1,0 +1,199 @@
+"""dashboard.fast_bokeh memoizes Bokeh's property bookkeeping: the documents and models must not change.
+
+Each check builds the same thing with Bokeh's own functions (``installed(False)``) and with the
+memo (``installed(True)``) and compares: the whole served page as the browser receives it, every
+default of every Bokeh model class, the serialized attributes, themes and the error for an unset
+required property.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import pytest
+from bokeh.core.property.descriptors import UnsetValueError
+from bokeh.core.property.wrappers import PropertyValueContainer
+from bokeh.document import Document
+from bokeh.model import Model
+from bokeh.models import Div, GlyphRenderer, Plot, Title
+from bokeh.themes import Theme
+
+from dashboard import fast_bokeh
+from dashboard.fast_bokeh import installed
+
+pytestmark = pytest.mark.xdist_group("bokeh_patches")  # the functions are process-wide
+
+
+def _canonical(doc: Document) -> str:
+    """The document as the browser receives it, with the per-build ids and counters made positional."""
+    from bokeh.core.serialization import Buffer
+
+    def walk(obj):
+        if isinstance(obj, dict):
+            return {key: walk(value) for key, value in obj.items()}
+        if isinstance(obj, (list, tuple)):
+            return [walk(value) for value in obj]
+        if isinstance(obj, Buffer):
+            return {"buffer": obj.id, "bytes": obj.to_bytes().hex()}
+        return obj
+
+    text = json.dumps(walk(doc.to_json(deferred=False)), sort_keys=True)
+    ids: dict[str, str] = {}
+    text = re.sub(r"\bp\d{2,}\b", lambda m: ids.setdefault(m.group(0), f"#{len(ids)}"), text)  # Bokeh's model ids
+    text = re.sub(r"-\d{9,}\b", "-#", text)  # Panel's id()-based names
+    return re.sub(r"\b([A-Z][A-Za-z_]*?)\d{5}\b", r"\1#", text)  # Panel's instance counters
+
+
+def _whole_page() -> Document:
+    """Every tab built, every parameter card open, a nonlinear side: each kind of model a session holds."""
+    from panel.io.state import set_curdoc
+
+    from dashboard.app import TABS, App
+
+    doc = Document()
+    with set_curdoc(doc):
+        app = App()
+        for _, attr, _ in TABS:
+            app.view(attr)
+        app.template().server_doc(doc)
+        controls = app.controls.__panel__()
+        for card in controls:
+            if getattr(card, "collapsed", False):
+                card.collapsed = False
+        doc.add_root(controls.get_root(doc))
+        app.state.model_b = app.state.param.model_b.objects[-1]
+    return doc
+
+
+def test_the_whole_page_is_built_and_serialized_the_same():
+    with installed(False):
+        own = _canonical(_whole_page())
+    with installed(True):
+        doc = _whole_page()
+        memo = _canonical(doc)
+    assert len(own) > 200_000  # the whole page, not an empty document
+    assert memo == own
+    with installed(False):  # Bokeh's own serializer on the memo-built document
+        assert _canonical(doc) == own
+
+
+def _comparable(value):
+    if isinstance(value, Model):
+        return ("model", type(value).__name__)
+    if isinstance(value, dict):
+        return {key: _comparable(v) for key, v in value.items()}
+    if isinstance(value, (list, tuple, set)):
+        return (type(value).__name__, [_comparable(v) for v in value])
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    return value
+
+
+def _defaults(obj: Model) -> dict:
+    values = {}
+    for name in sorted(type(obj).properties()):
+        try:
+            values[name] = _comparable(getattr(obj, name))
+        except UnsetValueError:  # required, and not given
+            values[name] = "unset"
+    return values
+
+
+def _sent(obj: Model) -> set | str:
+    try:
+        return set(obj.properties_with_values(include_defaults=False))
+    except UnsetValueError as error:
+        return f"refused: {error}".replace(obj.id, "")
+
+
+def _concrete_models() -> list[type[Model]]:
+    import bokeh.models  # noqa: F401 (registers every model class)
+    import panel.models  # noqa: F401
+
+    classes = []
+    for cls in sorted(Model.model_class_reverse_map.values(), key=lambda c: c.__qualified_model__):
+        try:
+            cls()
+        except Exception:  # noqa: BLE001 (abstract, or needs arguments)
+            continue
+        classes.append(cls)
+    return classes
+
+
+def test_every_default_of_every_model_class_is_bokehs_own():
+    classes = _concrete_models()
+    assert len(classes) > 300
+    for cls in classes:
+        with installed(False):
+            own = cls()
+            own_values = _defaults(own)
+            own_sent = _sent(own)
+        with installed(True):
+            memo = cls()
+            memo_values = _defaults(memo)
+            memo_sent = _sent(memo)
+        assert memo_values == own_values, cls.__qualified_model__
+        assert memo_sent == own_sent, cls.__qualified_model__
+
+
+def test_a_mutable_default_is_a_new_container_for_each_model():
+    with installed(True):
+        for _ in range(2):  # the second round is served from the memo
+            first, second = Div(), Div()
+            first.css_classes.append("a")
+            first.tags.append(1)
+            assert second.css_classes == [] and second.tags == []
+            assert first.css_classes is not second.css_classes
+            assert isinstance(second.css_classes, PropertyValueContainer)
+
+
+def test_a_changed_default_container_is_sent_and_an_untouched_one_is_not():
+    with installed(True):
+        div = Div()
+        assert "tags" not in div.properties_with_values(include_defaults=False)
+        div.tags.append("x")
+        assert div.properties_with_values(include_defaults=False)["tags"] == ["x"]
+
+
+def test_theme_values_still_win_over_defaults():
+    theme = Theme(json={"attrs": {"Title": {"text_font_size": "31px"}, "Plot": {"width": 321}}})
+    for enabled in (False, True):
+        with installed(enabled):
+            doc = Document()
+            doc.theme = theme
+            plot = Plot(title=Title(text="t"))
+            doc.add_root(plot)
+            assert plot.width == 321 and plot.title.text_font_size == "31px"
+            sent = plot.properties_with_values(include_defaults=False)
+            assert sent["width"] == 321
+            doc.theme = Theme(json={})
+            assert plot.width == Plot().width != 321  # back to the default
+
+
+def test_an_unset_required_property_still_refuses_to_serialize():
+    for enabled in (False, True):
+        with installed(enabled):
+            renderer = GlyphRenderer()  # no glyph, which has no default
+            with pytest.raises(UnsetValueError):
+                renderer.properties_with_values(include_defaults=False)
+            assert "glyph" in renderer.query_properties_with_values(
+                lambda _: True, include_defaults=False, include_undefined=True)
+
+
+def test_uninstall_restores_bokehs_functions():
+    from bokeh.core.has_props import HasProps
+    from bokeh.core.property.bases import Property
+
+    before = fast_bokeh.is_installed()
+    fast_bokeh.install()
+    fast_bokeh.install()  # idempotent
+    assert fast_bokeh.is_installed()
+    fast_bokeh.uninstall()
+    assert not fast_bokeh.is_installed()
+    assert Property.themed_default is fast_bokeh._ORIGINAL["themed_default"]
+    assert HasProps.query_properties_with_values is fast_bokeh._ORIGINAL["query_properties_with_values"]
+    assert HasProps.__dict__["_overridden_defaults"] is fast_bokeh._ORIGINAL["overridden_defaults"]
+    if before:
+        fast_bokeh.install()
