@@ -204,6 +204,7 @@ class Session:
         ws_url = self.url.replace("http://", "ws://", 1) + "/ws"
         sock = await websocket_connect(HTTPRequest(ws_url, request_timeout=300), subprotocols=["bokeh", token],
                                        max_message_size=MAX_MESSAGE)
+        sock.protocol.set_nodelay(True)  # as a browser's socket (Chromium sets TCP_NODELAY): no Nagle wait per frame
         self._ws = WebSocketClientConnectionWrapper(sock)
         receiver = Receiver(PROTOCOL)
         ack = await self._read(receiver)

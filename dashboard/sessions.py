@@ -26,6 +26,7 @@ touches a live session, nor an object that another live document also shows.
 
 from __future__ import annotations
 
+import functools
 import gc
 import logging
 import threading
@@ -95,6 +96,30 @@ def _drop_callbacks(doc, objects: set) -> int:
     return dropped
 
 
+def websockets_without_delay() -> None:
+    """Set TCP_NODELAY on every Bokeh server websocket as it opens (tornado's ``set_nodelay``).
+
+    Bokeh writes one message as several websocket frames (header, metadata, content, then
+    each binary buffer), and tornado leaves Nagle's algorithm on: a frame smaller than the
+    segment size waits until the browser acknowledges the previous one, and the browser
+    delays that acknowledgement (40 ms on Linux).  A slider's new traces reached the browser
+    ~40 ms after the server had written them.  Idempotent.
+    """
+    from bokeh.server.views.ws import WSHandler
+
+    if getattr(WSHandler.open, "_sets_nodelay", False):
+        return
+    bokeh_open = WSHandler.open
+
+    @functools.wraps(bokeh_open)
+    def open_without_delay(self, *args, **kwargs):
+        self.set_nodelay(True)
+        return bokeh_open(self, *args, **kwargs)
+
+    open_without_delay._sets_nodelay = True
+    WSHandler.open = open_without_delay
+
+
 def release(session_context) -> dict:
     """Session-destroyed hook: free what Panel's registries still hold of this session.
 
@@ -153,6 +178,7 @@ def prepare_process() -> None:
       ``on_change`` callback Panel registers, ~7 % of a session; Panel's are right.
     - Bokeh recomputes every property default on each read, ~40 % of a session's
       cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
+    - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`).
     """
     global _PREPARED
     with _LOCK:
@@ -162,5 +188,6 @@ def prepare_process() -> None:
     bokeh_settings.perform_document_validation.set_value(False)
     bokeh_settings.perform_error_diagnostics.set_value(False)
     fast_bokeh.install()
+    websockets_without_delay()
     gc.collect()
     gc.freeze()

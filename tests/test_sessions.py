@@ -193,3 +193,16 @@ def test_closed_sessions_are_released(server):
         return all(r() is None for r in refs)
 
     _wait(none_left, "the last session's SessionState to be collected", timeout=20)
+
+
+def test_websockets_send_without_nagle_delay(server):
+    """Every served websocket has TCP_NODELAY: a message's small frames are not held for the browser's delayed ACK."""
+    client = _open(server.url)
+    try:
+        connections = list(server.server._tornado._clients)
+        assert connections, "no websocket connection on the server"
+        for connection in connections:
+            sock = connection._socket.ws_connection.stream.socket
+            assert sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY)
+    finally:
+        client.close()
