@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from urllib.parse import urlencode
 
+import panel as pn
+
 from model import PARAMETER_SPECS
 
 from .state import SETTINGS, SessionState
@@ -110,6 +112,15 @@ class LinkSync:
         return "?" + urlencode(query) if query else ""
 
     def write(self, *_) -> None:
-        """Put the current configuration in the page URL (no reload)."""
-        if self.location is not None and self.location.search != self.search:
+        """Put the current configuration in the page URL (no reload), after the change's plots (on a server)."""
+        if self.location is None or self._write_pending:
+            return
+        self._write_pending = True
+        pn.state.execute(self._write, schedule=True)  # now, without a server session
+
+    _write_pending = False
+
+    def _write(self) -> None:
+        self._write_pending = False
+        if self.location.search != self.search:
             self.location.search = self.search

@@ -18,6 +18,7 @@ import time
 from functools import partial
 
 import numpy as np
+import panel as pn
 from bokeh.models import (BasicTicker, BoxSelectTool, ColorBar, ColumnDataSource, CustomJSHover, FactorRange, HoverTool,
                           LegendItem, LinearColorMapper, Span, TapTool, Whisker)
 from bokeh.events import SelectionGeometry
@@ -247,7 +248,10 @@ class StudyPlots:
     def map_mode(self, mode: str) -> None:
         """Colour the map by A, B or B − A ("A", "B", "B − A") of the last map shown."""
         if getattr(self, "_map_shown", None) is not None:
-            set_changed(self.map_source, {**self.map_source.data, "v": self._colour(mode, self.map_source.data)})
+            # held: Panel may run a widget's pending change without the document lock (a button event flushes it
+            # first), and an unheld Bokeh change then fails ("_pending_writes should be non-None")
+            with pn.io.hold():
+                set_changed(self.map_source, {**self.map_source.data, "v": self._colour(mode, self.map_source.data)})
 
     def _colour(self, mode: str, data) -> np.ndarray:
         """The map's colour column for ``mode``; sets the colour scale, the colour bar's and the figure's titles."""

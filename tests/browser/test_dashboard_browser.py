@@ -326,6 +326,33 @@ def test_time_plots_refit_their_y_range_to_new_data(page: Page, server):
     watch.check()
 
 
+#: Counts the writes of a <style> element's text during an update, and those that rewrite the text it holds.
+STYLE_WRITES_JS = """() => {
+  window.__style_writes = {all: 0, same: 0};
+  const text = Object.getOwnPropertyDescriptor(Node.prototype, 'textContent');
+  Object.defineProperty(Node.prototype, 'textContent', {configurable: true, get() { return text.get.call(this); },
+    set(v) { if (this.tagName === 'STYLE') { window.__style_writes.all++; if (text.get.call(this) === v) window.__style_writes.same++; }
+             text.set.call(this, v); }});
+}"""
+
+
+def test_a_repaint_rewrites_no_unchanged_style(page: Page, server):
+    """BokehJS's repaint rewrote each plot's <style> with the text it held (forcing ~70 style recalculations per
+    update): the page's fix (dashboard.app.UNCHANGED_STYLES_JS) leaves an unchanged style alone."""
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    page.evaluate(STYLE_WRITES_JS)
+    old = checksum(page, "A z_ch")
+    press_slider(page, "bump height", "ArrowRight", 2)
+    wait_for_new_checksum(page, "A z_ch", old)
+    wait_server_idle(page)
+    page.wait_for_timeout(300)  # the repaints
+    writes = page.evaluate("() => window.__style_writes")
+    assert writes["same"] == 0, writes
+    watch.check()
+
+
 def test_slider_changes_plots(page: Page, server):
     watch = PageWatch(page)
     received: list[int] = []  # bytes of every websocket frame the page receives

@@ -185,7 +185,21 @@ class SchematicView(pn.viewable.Viewer):
                 # a mode of the other compared variant: the schematic draws that variant, and the toggle says so
                 self.state.schematic_variant = "A" if mode[0] == self.state.result.order[0] else "B"
             return  # the nested change refreshes
+        self._refresh_after_plots()
+
+    def _refresh_after_plots(self) -> None:
+        # on a server, after this change's other messages (the time plots) have been written: the
+        # drawing and its frames (~10 ms) then do not delay the plots a key press is watched on
+        if self._refresh_pending:
+            return
+        self._refresh_pending = True
+        pn.state.execute(self._pending_refresh, schedule=True)  # now, without a server session
+
+    def _pending_refresh(self) -> None:
+        self._refresh_pending = False
         self.refresh()
+
+    _refresh_pending = False
 
     def _chosen_variant(self) -> str | None:
         """The key of ``result.variants`` (the side) the toggle chooses."""
