@@ -167,30 +167,17 @@ def test_collapsed_parameter_cards_get_their_sliders_when_opened(app):
     assert app.state.result.parameters != create_state().result.parameters
 
 
-def test_the_whole_page_passes_bokehs_document_validation():
+def test_the_whole_page_passes_bokehs_document_validation(whole_page):
     """The server skips Bokeh's per-session validation (dashboard.sessions.prepare_process): the page must pass it.
 
     Every tab is built, every parameter card opened and every variant pair shown, so each kind of
     model a session can hold is checked (missing renderers, bad column references, empty layouts...).
     """
     from bokeh.core.validation.check import check_integrity
-    from bokeh.document import Document
-    from panel.io.state import set_curdoc
 
-    from dashboard.app import TABS
     from model import VARIANT_NAMES
 
-    doc = Document()
-    with set_curdoc(doc):
-        app = App()
-        for _, attr, _ in TABS:
-            app.view(attr)
-        app.template().server_doc(doc)
-        controls = app.controls.__panel__()  # the sidebar again, with every card open
-        for card in controls:
-            if getattr(card, "collapsed", False):
-                card.collapsed = False
-        doc.add_root(controls.get_root(doc))
+    with whole_page() as (doc, app):
         for variant in VARIANT_NAMES:
             app.state.param.update(variant_a=variant, variant_b=variant)
         issues = check_integrity(doc.models)

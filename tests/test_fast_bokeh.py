@@ -46,32 +46,18 @@ def _canonical(doc: Document) -> str:
     return re.sub(r"\b([A-Z][A-Za-z_]*?)\d{5}\b", r"\1#", text)  # Panel's instance counters
 
 
-def _whole_page() -> Document:
-    """Every tab built, every parameter card open, a nonlinear side: each kind of model a session holds."""
-    from panel.io.state import set_curdoc
-
-    from dashboard.app import TABS, App
-
-    doc = Document()
-    with set_curdoc(doc):
-        app = App()
-        for _, attr, _ in TABS:
-            app.view(attr)
-        app.template().server_doc(doc)
-        controls = app.controls.__panel__()
-        for card in controls:
-            if getattr(card, "collapsed", False):
-                card.collapsed = False
-        doc.add_root(controls.get_root(doc))
+def _page(whole_page) -> Document:
+    """The whole page (tests/conftest.py) with a nonlinear side B too."""
+    with whole_page() as (doc, app):
         app.state.model_b = app.state.param.model_b.objects[-1]
     return doc
 
 
-def test_the_whole_page_is_built_and_serialized_the_same():
+def test_the_whole_page_is_built_and_serialized_the_same(whole_page):
     with installed(False):
-        own = _canonical(_whole_page())
+        own = _canonical(_page(whole_page))
     with installed(True):
-        doc = _whole_page()
+        doc = _page(whole_page)
         memo = _canonical(doc)
     assert len(own) > 200_000  # the whole page, not an empty document
     assert memo == own

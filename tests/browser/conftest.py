@@ -15,8 +15,12 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from playwright.sync_api import expect
 
 ROOT = Path(__file__).resolve().parents[2]
+# Playwright's 5 s default for an expectation: a tab's first build or a solve can take longer when
+# the other test worker loads both cores of a slow CI machine (waits end as soon as the page is there)
+expect.set_options(timeout=15_000)
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 
 

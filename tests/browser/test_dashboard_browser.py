@@ -32,6 +32,8 @@ ROOT = Path(__file__).resolve().parents[2]
 SCREENSHOT = Path(os.environ.get("SCREENSHOT_PATH", str(Path(tempfile.gettempdir()) / "tandem-ride-screenshot.png")))
 LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1", "[::1]"}
 TIMEOUT_MS = 30_000
+#: A tab's first opening builds its views: seconds when the other test worker loads both cores.
+FIRST_BUILD_MS = 20_000
 
 #: Figures on the first tab ("Time response": 7 DOF plots + the road plot) plus the schematic.
 FIRST_TAB_FIGURES = 8 + 1
@@ -476,7 +478,7 @@ def test_tabs_switch(shared, server):
     tab = lambda name: page.locator(".bk-tab", has_text=name)  # noqa: E731
 
     tab("Frequency response").click()
-    expect(page.get_by_text("Faint vertical lines")).to_be_visible()
+    expect(page.get_by_text("Faint vertical lines")).to_be_visible(timeout=FIRST_BUILD_MS)
     figs = wait_plots_drawn(page, minimum=3)  # schematic + magnitude + phase
     heights = sorted(f["h"] for f in figs if f["drawn"] > 0)
     assert len(heights) == 3, f"visible figures on the frequency tab: {figs}"
@@ -484,19 +486,19 @@ def test_tabs_switch(shared, server):
 
     tab("Ride comfort & loads").click()
     # the ISO 2631 table of this run, then the speed sweep (it follows on the next tick)
-    expect(page.get_by_text("ISO 2631 class")).to_be_visible()
-    expect(page.get_by_text(re.compile("Highest acceptable speed")).first).to_be_visible(timeout=15000)
+    expect(page.get_by_text("ISO 2631 class")).to_be_visible(timeout=FIRST_BUILD_MS)
+    expect(page.get_by_text(re.compile("Highest acceptable speed")).first).to_be_visible(timeout=FIRST_BUILD_MS)
     figs = wait_plots_drawn(page, minimum=5)  # schematic + weighted seat + tire forces + two sweep plots
     assert len([f for f in figs if f["drawn"] > 0]) >= 5, f"visible figures on the comfort tab: {figs}"
 
     tab("Modes").click()
     table = page.locator(".tabulator")
-    expect(table).to_be_visible()
+    expect(table).to_be_visible(timeout=FIRST_BUILD_MS)
     expect(table).to_contain_text("Hz")
     expect(table).to_contain_text("chassis pitch")
 
     tab("Equations").click()
-    expect(page.get_by_text("DOFs q = [")).to_be_visible(timeout=15000)  # built on first opening: slower under a loaded CI
+    expect(page.get_by_text("DOFs q = [")).to_be_visible(timeout=FIRST_BUILD_MS)
     expect(page.get_by_role("heading", name=re.compile(r"^9dof: "))).to_be_visible()
 
     tab("Time response").click()
@@ -615,7 +617,7 @@ def test_nonlinear_controls(page: Page, server):
 
     # the time-domain nonlinear sweep runs only when asked
     tab("Ride comfort & loads").click()
-    expect(page.get_by_text(re.compile("Highest acceptable speed")).first).to_be_visible(timeout=15000)
+    expect(page.get_by_text(re.compile("Highest acceptable speed")).first).to_be_visible(timeout=FIRST_BUILD_MS)
     checkbox = page.get_by_role("checkbox")  # the only one on this tab: "time-domain nonlinear sweep"
     expect(page.get_by_text("time-domain nonlinear sweep", exact=True)).to_be_visible()
     expect(checkbox).to_have_count(1)
