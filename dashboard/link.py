@@ -10,10 +10,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from urllib.parse import urlencode
 
-import panel as pn
-
 from model import PARAMETER_SPECS
 
+from .after_change import AfterChange
 from .state import SETTINGS, SessionState
 
 __all__ = ["TAB_KEYS", "query_from_state", "settings_from_query", "LinkSync"]
@@ -87,6 +86,7 @@ class LinkSync:
 
     def __init__(self, state: SessionState, tabs, keys, location, query: Mapping[str, object]):
         self.state, self.tabs, self.location = state, tabs, location
+        self._write_soon = AfterChange(self._write)
         self.keys = list(keys)
         query = {k: v for k, v in query.items() if not k.startswith("bokeh-")}
         if query:
@@ -113,14 +113,9 @@ class LinkSync:
 
     def write(self, *_) -> None:
         """Put the current configuration in the page URL (no reload), after the change's plots (on a server)."""
-        if self.location is None or self._write_pending:
-            return
-        self._write_pending = True
-        pn.state.execute(self._write, schedule=True)  # now, without a server session
-
-    _write_pending = False
+        if self.location is not None:
+            self._write_soon()
 
     def _write(self) -> None:
-        self._write_pending = False
         if self.location.search != self.search:
             self.location.search = self.search

@@ -22,6 +22,7 @@ from bokeh.plotting import figure
 from model.system import same_content
 from model.variants import VARIANTS
 
+from ...after_change import AfterChange
 from ...state import SessionState
 from ..style import add_glyph, add_png_export, set_changed
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
@@ -129,6 +130,7 @@ class SchematicView(pn.viewable.Viewer):
         self.meta_source.js_on_change("data", CustomJS(args=self.callback_args, code=ANIMATE_JS))
 
         self.toggle.param.watch(self._on_toggle, "value")
+        self._refresh_after_plots = AfterChange(self.refresh)
         state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
         self._layout = pn.Column(
             pn.pane.Bokeh(self.figure, sizing_mode="stretch_width", height=_HEIGHT),
@@ -185,21 +187,9 @@ class SchematicView(pn.viewable.Viewer):
                 # a mode of the other compared variant: the schematic draws that variant, and the toggle says so
                 self.state.schematic_variant = "A" if mode[0] == self.state.result.order[0] else "B"
             return  # the nested change refreshes
+        # after the change's other messages (the time plots): the drawing and its frames (~10 ms)
+        # then do not delay the plots a key press is watched on
         self._refresh_after_plots()
-
-    def _refresh_after_plots(self) -> None:
-        # on a server, after this change's other messages (the time plots) have been written: the
-        # drawing and its frames (~10 ms) then do not delay the plots a key press is watched on
-        if self._refresh_pending:
-            return
-        self._refresh_pending = True
-        pn.state.execute(self._pending_refresh, schedule=True)  # now, without a server session
-
-    def _pending_refresh(self) -> None:
-        self._refresh_pending = False
-        self.refresh()
-
-    _refresh_pending = False
 
     def _chosen_variant(self) -> str | None:
         """The key of ``result.variants`` (the side) the toggle chooses."""
