@@ -1,4 +1,4 @@
-"""Bokeh's per-property bookkeeping, memoized: about 40 % of a new session's server CPU.
+"""Bokeh's per-property bookkeeping, memoized: about half of a new session's server CPU.
 
 Building and serializing a Bokeh document reads every property's default many times. Bokeh
 (3.3 to 3.9, ``bokeh/core``) recomputes each one on every read:
@@ -26,6 +26,7 @@ own functions.
 
 from __future__ import annotations
 
+import functools
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, NamedTuple
 
@@ -46,8 +47,6 @@ _ORIGINAL: dict[str, Any] = {
     "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
 }
-_OVERRIDES_BY_CLASS: dict[type, dict[str, Any]] = {}
-_REQUIRED_BY_CLASS: dict[type, frozenset[str]] = {}
 _EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet)
 
 
@@ -60,13 +59,10 @@ def _is_immutable(value: Any) -> bool:
     return kind in _IMMUTABLE or (kind is tuple and all(type(item) in _IMMUTABLE for item in value))
 
 
+@functools.cache
 def _overridden_defaults(cls: type[HasProps]) -> dict[str, Any]:
     # a class's MRO, and each class's own __overridden_defaults__, are fixed when the class is made
-    try:
-        return _OVERRIDES_BY_CLASS[cls]
-    except KeyError:
-        merged = _OVERRIDES_BY_CLASS[cls] = _ORIGINAL["overridden_defaults"].__func__(cls)
-        return merged
+    return _ORIGINAL["overridden_defaults"].__func__(cls)
 
 
 def _themed_default(self: Property, cls: type[HasProps], name: str, theme_overrides: dict[str, Any] | None,
@@ -101,14 +97,10 @@ def _has_unstable_default(self: PropertyDescriptor, obj: HasProps) -> bool:
         return unstable
 
 
+@functools.cache
 def _required(cls: type[HasProps]) -> frozenset[str]:
     """The properties of ``cls`` without a default: reading one that is unset raises, as it must."""
-    try:
-        return _REQUIRED_BY_CLASS[cls]
-    except KeyError:
-        names = _REQUIRED_BY_CLASS[cls] = frozenset(
-            name for name, prop in cls.properties(_with_props=True).items() if prop._default is Undefined)
-        return names
+    return frozenset(name for name, prop in cls.properties(_with_props=True).items() if prop._default is Undefined)
 
 
 def _query_properties_with_values(self: HasProps, query: Callable[[PropertyDescriptor[Any]], bool], *,
@@ -156,8 +148,7 @@ def _themed_values(self: HasProps) -> dict[str, Any] | None:
 #: Settings Bokeh reads for every model it creates (``simple_ids``, in ``make_id``) or serializes;
 #: each read looks the environment up (``os.environ``) and the config files.
 _PER_MODEL_SETTINGS = ("simple_ids", "serialize_include_defaults")
-
-
+#: Those of them that install() set (uninstall() unsets them).
 _FROZEN: set[str] = set()
 
 
@@ -188,8 +179,8 @@ def uninstall() -> None:
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
     HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
-    _OVERRIDES_BY_CLASS.clear()
-    _REQUIRED_BY_CLASS.clear()
+    _overridden_defaults.cache_clear()
+    _required.cache_clear()
     while _FROZEN:
         getattr(bokeh_settings, _FROZEN.pop()).unset_value()
 

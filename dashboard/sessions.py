@@ -176,8 +176,8 @@ def prepare_process() -> None:
       its tabs built, so the server skips the check.
     - Bokeh's "expensive error diagnostics" (its words) check the signature of every
       ``on_change`` callback Panel registers, ~7 % of a session; Panel's are right.
-    - Bokeh recomputes every property default on each read, ~40 % of a session's
-      cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
+    - Bokeh recomputes every property default on each read, about half of a
+      session's cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
     - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`).
     """
     global _PREPARED
