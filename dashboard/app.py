@@ -18,6 +18,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from dashboard.controls import Controls  # noqa: E402
+from dashboard.kit import looks  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
@@ -214,6 +215,7 @@ def create_app(state: SessionState | None = None) -> pn.template.FastListTemplat
 def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     """Build this session's page into the server's current document (what ``panel serve`` runs)."""
     prepare_process()
+    looks()  # the sidebar's look, read from Panel once per process, before any page is built
     doc = pn.state.curdoc
     if doc is None:
         return create_app().servable(title=title)

@@ -26,9 +26,8 @@ def _whole_page():
             app.view(attr)
         app.template().server_doc(doc)
         controls = app.controls.__panel__()
-        for card in controls:
-            if getattr(card, "collapsed", False):
-                card.collapsed = False
+        for title in app.controls.cards:
+            app.controls.open(title)
         doc.add_root(controls.get_root(doc))
         yield doc, app
 

@@ -155,13 +155,14 @@ def test_tabs_are_built_when_first_shown(app):
 
 
 def test_collapsed_parameter_cards_get_their_sliders_when_opened(app):
-    layout = app.controls.__panel__()
-    cards = {card.title: card for card in layout if hasattr(card, "collapsed")}
-    masses = cards["Masses and inertias"] if "Masses and inertias" in cards else next(
-        c for t, c in cards.items() if c.collapsed and t not in ("Compare", "Road and bump", "Simulation"))
-    assert masses.collapsed and len(masses) == 0  # nothing rendered for a closed card
-    masses.collapsed = False
-    sliders = [w for row in masses for w in getattr(row, "objects", [row]) if hasattr(w, "start")]
+    from bokeh.models import Slider
+
+    app.controls.__panel__()
+    masses = app.controls.cards["Masses and inertias"]
+    assert masses.collapsed and len(masses.children) == 1  # a closed card renders its header only
+    assert not list(masses.select({"type": Slider}))
+    masses.collapsed = False  # as a click on its header does
+    sliders = list(masses.select({"type": Slider}))
     assert sliders and all(any(s is w for w in app.controls.widgets.values()) for s in sliders)
     sliders[0].value = sliders[0].value * 1.01 if sliders[0].value else 1.0  # and they drive the state
     assert app.state.result.parameters != create_state().result.parameters

@@ -199,7 +199,7 @@ def test_reset_and_presets(app):
     """A preset loads its values into the state, the model and the sliders; reset restores the defaults."""
     app.state.preset = "T810 empty (estimate)"
     assert app.state.result.parameters["m_ch"] == 1300.0
-    assert "empty" in app.controls.preset_note.object
+    assert "empty" in app.controls.preset_note.text
     assert app.controls.widgets["m_ch"].value == 1300.0
     app.controls.widgets["k_s1"].value = 3e5
     app.state.variant_a = "10dof"  # rejected: m_Ls = 0
@@ -427,7 +427,7 @@ def test_one_click_comparisons_set_all_four_in_one_solve(app):
     app.state.param.watch(lambda e: solves.append(e.new), "result")
     for name, (va, ma, vb, mb) in reversed(COMPARISONS.items()):  # each differs from the one before
         solves.clear()
-        app.controls.comparison_buttons[name].clicks += 1
+        app.controls.click(app.controls.comparison_buttons[name])  # as a click in the page
         s = app.state
         assert (s.variant_a, s.model_a, s.variant_b, s.model_b) == (va, ma, vb, mb)
         assert len(solves) == 1 and s.error == ""
@@ -561,5 +561,5 @@ def test_nonlinear_group_in_sidebar():
     controls = Controls(state=create_state())
     specs = [s for s in PARAMETER_SPECS if s.group == "Nonlinear"]
     assert {s.name for s in specs} == {"F_f", "beta_f", "T_piv", "th_piv", "gap_c", "gap_r", "k_bs"}
-    assert controls.widgets["F_f"].name == "F_f [N]" and "Fancher" in tooltip(specs[0])
-    assert controls.widgets["gap_c"].name.endswith("[m]")
+    assert controls.widgets["F_f"].title == "F_f [N]" and "Fancher" in tooltip(specs[0])
+    assert controls.widgets["gap_c"].title.endswith("[m]")

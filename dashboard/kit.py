@@ -1,0 +1,267 @@
+"""The sidebar's widgets as the very Bokeh models Panel renders, built without Panel's Python objects.
+
+A Panel widget is a ``param.Parameterized`` with its own watchers, design
+modifiers and layout bookkeeping on top of the Bokeh model the browser sees:
+~2 ms of server CPU each, ~5 ms for a slider with its (i) tooltip beside it.
+The sidebar's ~110 Panel objects were a third of a new session's CPU.  Here the
+same Bokeh models (``Slider``, Panel's ``CustomSelect``, ``RadioButtonGroup``,
+``Button``, ``Card``, ``HTML``, ``TooltipIcon``) are made directly, with the
+properties Panel's design gives them, so the page looks and behaves the same
+(and its browser tests find the same DOM); each costs ~0.3 ms.
+
+The design's look of each kind (style sheets, CSS classes, margins) is read
+once per process from Panel itself, by rendering one Panel component of each
+kind in the dashboard's design (:func:`looks`).  :class:`Kit` makes one
+document's models; they share that document's style-sheet models.
+"""
+
+from __future__ import annotations
+
+import functools
+import html
+import uuid
+from contextlib import contextmanager
+from typing import Callable
+
+import panel as pn
+from bokeh.models import ImportedStyleSheet, Row, Slider, Tooltip
+from bokeh.models.dom import HTML as DomHTML
+from panel.io.resources import patch_stylesheet
+from panel.io.state import set_curdoc, state as pn_state
+from panel.models.layout import Card
+from panel.models.markup import HTML
+from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
+from bokeh.models import Spinner
+
+__all__ = ["Kit", "looks", "markdown_html", "busy"]
+
+#: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
+_LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
+                    "header_css_classes", "button_css_classes", "header_background", "header_color", "mode", "width")
+
+
+def _samples() -> dict[str, pn.viewable.Viewable]:
+    return {
+        "slider": pn.widgets.FloatSlider(name="x", start=0.0, end=1.0, value=0.5, sizing_mode="stretch_width"),
+        "select": pn.widgets.Select(name="x", options=["a", "b"]),
+        "toggle": pn.widgets.RadioButtonGroup(options=["a", "b"], button_type="primary", button_style="outline"),
+        "button": pn.widgets.Button(name="x", sizing_mode="stretch_width"),
+        "int_input": pn.widgets.IntInput(name="x", value=1),
+        "markdown": pn.pane.Markdown("x"),
+        "row": pn.Row(sizing_mode="stretch_width"),
+        "tooltip_icon": pn.widgets.TooltipIcon(value="x"),
+        "card": pn.Card(title="x", sizing_mode="stretch_width"),
+    }
+
+
+def _forget(doc, page) -> None:
+    """Drop what Panel's process-wide state registered for a scratch page (a session's is dropped on close)."""
+    indicators = getattr(pn_state, "_indicators", [])
+    if page.busy_indicator in indicators:
+        indicators.remove(page.busy_indicator)
+    ref = getattr(page, "_refs", {}).pop(doc, None)
+    if ref is not None and ref in getattr(pn_state, "_fake_roots", []):
+        pn_state._fake_roots.remove(ref)
+    views = getattr(pn_state, "_views", {})
+    for ref in [ref for ref, entry in views.items() if entry[2] is doc]:
+        del views[ref]
+    for name in ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets"):
+        getattr(pn_state, name, {}).pop(doc, None)
+
+
+@functools.cache
+def looks() -> dict[str, dict]:
+    """Per kind, the drawing properties Panel's design (the dashboard's) gives its Bokeh model.
+
+    Style sheets are kept as text (inline CSS) or ``("url", url)``.  The card's
+    header row and title are the kinds ``"card_header"`` and ``"card_title"``.
+    """
+    from bokeh.document import Document
+
+    from dashboard.app import OfflineFast  # the dashboard's design (imported here: the app imports this module)
+
+    doc = Document()  # a scratch document: nothing made here may belong to (or keep) the session that asks first
+    with set_curdoc(doc):
+        samples = _samples()
+        page = pn.template.FastListTemplate(sidebar=list(samples.values()), design=OfflineFast, theme_toggle=False)
+        page.server_doc(doc)
+    roots = {kind: next(iter(sample._models.values()))[0] for kind, sample in samples.items()}
+    _forget(doc, page)
+    out = {}
+
+    def look(model) -> dict:
+        props = model.properties_with_values(include_defaults=False)
+        # plain lists: Bokeh's own list of a model records its owners, and a list kept here would keep every model made from it
+        kept = {k: list(v) if isinstance(v, list) else v for k, v in props.items() if k in _LOOK_PROPERTIES}
+        kept["stylesheets"] = [s if isinstance(s, str) else ("url", s.url) for s in props.get("stylesheets", [])]
+        return kept
+
+    for kind, sample in samples.items():
+        model = roots[kind]
+        out[kind] = look(model)
+        if kind == "card":
+            header = model.children[0]
+            out["card_header"] = look(header)
+            out["card_title"] = look(header.children[0])
+    for kind in ("card", "row"):
+        out[kind].pop("min_width", None)  # Panel derives it from the children
+    return out
+
+
+@functools.cache
+def markdown_html(text: str) -> str:
+    """Markdown as the (escaped) text of Panel's HTML model, as a Markdown pane renders it."""
+    return pn.pane.Markdown(text)._transform_object(text)["object"]
+
+
+@functools.cache
+def _tooltip_html(text: str) -> str:
+    return pn.pane.Markdown._get_parser("markdown-it", (), False).render(text)
+
+
+def tooltip(text: str) -> Tooltip:
+    """A help tooltip as Panel makes a widget's description: Markdown, and not synced back.
+
+    BokehJS sets a shown tooltip's ``target`` to a DOM element; a synced
+    tooltip would send that element to the server and fail the page.
+    """
+    return Tooltip(content=DomHTML(html=_tooltip_html(text)), position="right", syncable=False,
+                   stylesheets=[":host { white-space: initial; max-width: 300px; }"])
+
+
+@contextmanager
+def busy():
+    """Panel's busy indicator (the header spinner) on while a bare model's callback runs, as for Panel's own widgets."""
+    add, remove = getattr(pn_state, "_add_busy_event", None), getattr(pn_state, "_remove_busy_event", None)
+    event = f"kit-{uuid.uuid4().hex}"
+    if add is not None and remove is not None:
+        add(event)
+    try:
+        yield
+    finally:
+        if add is not None and remove is not None:
+            remove(event)
+
+
+class Kit:
+    """Makes one document's sidebar models in the dashboard's look; they share its style-sheet models."""
+
+    def __init__(self):
+        self._sheets: dict[str, ImportedStyleSheet] = {}
+        self._bound: list = []  # models given Python callbacks (see unbind)
+
+    def unbind(self) -> None:
+        """Drop the Python callbacks of this kit's models (when their session closes).
+
+        The callbacks refer to the session's state; a closed document can outlive
+        its session (Panel's process-wide busy-indicator task keeps the context of
+        the session that first started it, and with it that document), and the
+        state must not live on with it.
+        """
+        for model in self._bound:
+            model._callbacks.clear()
+            model._event_callbacks.clear()
+        self._bound.clear()
+
+    # -- looks --------------------------------------------------------------------
+    def _sheet(self, url: str) -> ImportedStyleSheet:
+        sheet = self._sheets.get(url)
+        if sheet is None:
+            sheet = self._sheets[url] = ImportedStyleSheet(url=url)
+        return sheet
+
+    def patch_sheets(self, doc) -> None:
+        """Point sheets made after the page was rendered at the server's files, as Panel did for the page."""
+        dist_url = getattr(doc, "_template_variables", {}).get("dist_url")
+        if dist_url:
+            for sheet in self._sheets.values():
+                patch_stylesheet(sheet, dist_url)
+
+    def _props(self, kind: str, overrides: dict) -> dict:
+        look = {k: list(v) if isinstance(v, list) else v for k, v in looks()[kind].items()}
+        look["stylesheets"] = [s if isinstance(s, str) else self._sheet(s[1]) for s in look["stylesheets"]]
+        extra = overrides.pop("css_classes", ())
+        if extra:
+            look["css_classes"] = [*look.get("css_classes", []), *extra]
+        return {**look, **overrides}
+
+    # -- models -------------------------------------------------------------------
+    def slider(self, title: str, start: float, end: float, value: float, step: float, **props) -> Slider:
+        return Slider(**self._props("slider", dict(title=title, start=start, end=end, value=value, step=step, **props)))
+
+    def select(self, title: str, options: list[str], value: str, description: str | None = None, **props) -> CustomSelect:
+        if description:
+            props["description"] = tooltip(description)
+        return CustomSelect(**self._props("select", dict(title=title, options=[(o, o) for o in options], value=value, **props)))
+
+    def toggle(self, labels: list[str], active: int, description: str | None = None, **props) -> RadioButtonGroup:
+        """A button group whose chosen button is filled and the others outlined (visible on a projector)."""
+        if description:
+            props["tooltip"] = tooltip(description)
+        return RadioButtonGroup(**self._props("toggle", dict(labels=list(labels), active=active, **props)))
+
+    def button(self, label: str, on_click: Callable[[], None], button_type: str = "default", **props) -> Button:
+        button = Button(**self._props("button", dict(label=label, button_type=button_type, **props)))
+        button.on_event("button_click", lambda _event: self.run(on_click))
+        self._bound.append(button)
+        return button
+
+    def int_input(self, title: str, value: int, description: str | None = None, **props) -> Spinner:
+        if description:
+            props["description"] = tooltip(description)
+        return Spinner(**self._props("int_input", dict(title=title, value=value, **props)))
+
+    def markdown(self, text: str, **props) -> HTML:
+        return HTML(**self._props("markdown", dict(text=markdown_html(text), **props)))
+
+    def with_help(self, widget, text: str) -> Row:
+        """A widget with an (i) tooltip beside it (a slider has no description of its own)."""
+        icon = TooltipIcon(**self._props("tooltip_icon", dict(description=tooltip(text),
+                                                               width=20, min_width=20, margin=(30, 0, 0, 0), align="center")))
+        return Row(**self._props("row", dict(children=[widget, icon])))
+
+    def card(self, title: str, children: list, collapsed: bool = False) -> Card:
+        title_html = HTML(**self._props("card_title", dict(text=html.escape(f"<h3>{html.escape(title)}</h3>"))))
+        header = Row(**self._props("card_header", dict(children=[title_html])))
+        return Card(**self._props("card", dict(children=[header, *children], collapsed=collapsed, name=title)))
+
+    # -- callbacks ----------------------------------------------------------------
+    @staticmethod
+    def run(fn: Callable[[], None]) -> None:
+        """Run a widget's callback as Panel runs its own: the page's document current, its busy indicator on."""
+        doc = pn_state.curdoc
+        with busy():
+            if doc is None:
+                fn()
+            else:
+                with set_curdoc(doc):
+                    fn()
+
+    def on_value(self, model, attr: str, apply: Callable, debounce_ms: int = 0) -> None:
+        """Call ``apply(new)`` when ``model.attr`` changes; in a served page after ``debounce_ms`` (the last value).
+
+        A slider's drag sends a change per step: those that arrive within the
+        debounce are merged into one, as Panel's widgets merge theirs.
+        """
+        pending: dict = {}
+
+        def flush(doc):
+            value = pending.pop("value")
+            with set_curdoc(doc), busy():
+                apply(value)
+
+        def changed(_attr, _old, new):
+            doc = model.document
+            if doc is None or doc.session_context is None:  # not in a served page (being built, or no server)
+                apply(new)
+                return
+            if not debounce_ms:
+                self.run(lambda: apply(new))
+                return
+            first = "value" not in pending
+            pending["value"] = new
+            if first:
+                doc.add_timeout_callback(lambda: flush(doc), debounce_ms)
+
+        model.on_change(attr, changed)
+        self._bound.append(model)
