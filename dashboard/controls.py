@@ -56,7 +56,7 @@ def checked_input(state: SessionState, name: str, label: str, **kwargs) -> pn.wi
     value beyond them): the state checks every value (see :func:`_checked`).
     """
     cls = pn.widgets.IntInput if isinstance(state.param[name], param.Integer) else pn.widgets.FloatInput
-    box = cls(name=label, value=getattr(state, name), description=state.param[name].doc, **kwargs)
+    box = cls(label=label, value=getattr(state, name), description=state.param[name].doc, **kwargs)
     typed = _checked(state, name, lambda: box.value, lambda v: setattr(box, "value", v))
     box.param.watch(lambda e: typed(e.new), "value")
     state.param.watch(lambda e: setattr(box, "value", e.new), name)
@@ -222,8 +222,8 @@ class Controls(pn.viewable.Viewer):
 
         def side(slot: str, style: str):
             # each side is a variant and a model: the linear state space or it with friction, stops and lift-off
-            variant = self._select(f"variant_{slot}", f"variant {slot.upper()} ({style})", width=150, min_width=150)
-            model = self._toggle(f"model_{slot}", width=160, margin=(27, 5, 5, 5))
+            variant = self._select(f"variant_{slot}", f"variant {slot.upper()} ({style})", width=140, min_width=140)
+            model = self._toggle(f"model_{slot}", width=150, margin=(27, 5, 5, 5))
             return Row(**kit._props("row", dict(children=[variant, kit.with_help(model, s.param[f"model_{slot}"].doc)])))
 
         cards = [

@@ -42,11 +42,11 @@ _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align"
 
 def _samples() -> dict[str, pn.viewable.Viewable]:
     return {
-        "slider": pn.widgets.FloatSlider(name="x", start=0.0, end=1.0, value=0.5, sizing_mode="stretch_width"),
-        "select": pn.widgets.Select(name="x", options=["a", "b"]),
-        "toggle": pn.widgets.RadioButtonGroup(options=["a", "b"], button_type="primary", button_style="outline"),
-        "button": pn.widgets.Button(name="x", sizing_mode="stretch_width"),
-        "int_input": pn.widgets.IntInput(name="x", value=1),
+        "slider": pn.widgets.FloatSlider(label="x", start=0.0, end=1.0, value=0.5, sizing_mode="stretch_width"),
+        "select": pn.widgets.Select(label="x", options=["a", "b"]),
+        "toggle": pn.widgets.RadioButtonGroup(options=["a", "b"], color="primary", variant="outline"),
+        "button": pn.widgets.Button(label="x", sizing_mode="stretch_width"),
+        "int_input": pn.widgets.IntInput(label="x", value=1),
         "markdown": pn.pane.Markdown("x"),
         "row": pn.Row(sizing_mode="stretch_width"),
         "tooltip_icon": pn.widgets.TooltipIcon(value="x"),

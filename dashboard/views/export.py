@@ -67,7 +67,7 @@ class ExportView(pn.viewable.Viewer):
         if self.exports is None:
             self.csv_download = pn.widgets.FileDownload(callback=self._csv, filename=CSV_NAME, color="primary", label=CSV_LABEL)
         else:
-            self.csv_download = pn.widgets.Button(name=CSV_LABEL, color="primary")
+            self.csv_download = pn.widgets.Button(label=CSV_LABEL, color="primary")
             self.csv_download.on_click(self._prepare_csv)
             self.carrier = Spacer(width=0, height=0, tags=[])
             self.carrier.js_on_change("tags", CustomJS(args=dict(carrier=self.carrier, filename=CSV_NAME), code=FETCH_JS))

@@ -92,7 +92,7 @@ class FrequencyView(TabView):
         self.legend = outside_legend(self.magnitude, [self.items[("A", 0)], self.items[("B", 0)]], ncols=2,
                                      label_text_font_size="9pt")
         self.controls = pn.Param(self.param, parameters=["output", "road_input", "scale"], show_name=False,
-                                 widgets={"scale": {"type": pn.widgets.RadioButtonGroup, "button_type": "primary", "button_style": "outline"}}, default_layout=pn.Row)
+                                 widgets={"scale": {"type": pn.widgets.RadioButtonGroup, "color": "primary", "variant": "outline"}}, default_layout=pn.Row)
         self.note = pn.pane.Markdown("", margin=(0, 10))
         self.state.param.watch(self.schedule, ["result"])
         self.param.watch(self.schedule, ["output", "road_input", "scale"])

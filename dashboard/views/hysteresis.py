@@ -108,10 +108,10 @@ class HysteresisView(TabView):
         outside_legend(self.pivot, items, ncols=1)
         self.caption = Caption(margin=(5, 10))
         self.linearization = pn.pane.HTML("", sizing_mode="stretch_width")
-        self.side_toggle = pn.widgets.RadioButtonGroup.from_param(self.param.side, width=300, button_type="primary",
-                                                                  button_style="outline")
+        self.side_toggle = pn.widgets.RadioButtonGroup.from_param(self.param.side, width=300,
+                                                                  color="primary", variant="outline")
         self.method = pn.widgets.RadioButtonGroup.from_param(self.state.param.linearization_method, width=330,
-                                                             button_type="primary", button_style="outline")
+                                                             color="primary", variant="outline")
         self.explain = pn.pane.Markdown(
             "Neither side uses the nonlinear model, so there is no friction to show. Pick **nonlinear** beside a variant "
             "in the sidebar, or switch side B here: leaf-spring and pivot friction (Dahl/Fancher), bump stops and tire "

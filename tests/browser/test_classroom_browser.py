@@ -11,6 +11,8 @@ from urllib.parse import parse_qs, urlparse
 import pytest
 from playwright.sync_api import Page, expect
 
+from model import GROUPS
+
 from test_dashboard_browser import (
     TIMEOUT_MS, PageWatch, assert_clean_log, checksum, open_dashboard, press_slider, slider, wait_for_new_checksum,
     wait_server_idle,
@@ -140,6 +142,30 @@ def test_csv_export_of_a_long_run(page: Page, server):
     assert rows == 120_001 and header[0] == "t [s]" and "9dof:z_ch [m]" in header and "8dof:z_ch [m]" in header
     watch.check()
     assert_clean_log(server)
+
+
+#: Whether the sidebar card titled ``group`` is closed (a sidebar card's model is named by its title).
+CARD_CLOSED_JS = "(group) => [...Bokeh.documents[0].all_models].some(m => m.name === group && m.collapsed === true)"
+
+
+def test_the_open_sidebar_fits_its_width(browser, browser_context_args, server):
+    """With every card open, at 1280x720, no control sticks out of the sidebar (it never scrolls sideways)."""
+    context = browser.new_context(**{**browser_context_args, "viewport": {"width": 1280, "height": 720}})
+    try:
+        page = context.new_page()
+        watch = PageWatch(page)
+        open_dashboard(page, server.url)
+        wait_server_idle(page)
+        for group in GROUPS:  # the closed ones: a click on an open card's header would close it
+            if page.evaluate(CARD_CLOSED_JS, group):
+                page.locator(".card-header", has_text=group).first.click()
+        expect(slider(page, "k_t3")).to_have_count(1)  # the last card's rows are in
+        page.wait_for_timeout(300)
+        width, client = page.evaluate("() => { const e = document.querySelector('#sidebar'); return [e.scrollWidth, e.clientWidth]; }")
+        assert width <= client, f"the sidebar's content is {width} px wide in {client} px"
+        watch.check()
+    finally:
+        context.close()
 
 
 def test_a_closed_parameter_card_opens_with_working_sliders(page: Page, server):

@@ -113,7 +113,7 @@ class SchematicView(pn.viewable.Viewer):
         self.magnification.on_change("value", lambda _attr, _old, new: setattr(state, "magnification", float(new)))
         state.param.watch(lambda e: setattr(self.magnification, "value", e.new), "magnification")
         self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"}, value=state.schematic_variant,
-                                                  button_type="primary", button_style="outline", width=230, margin=(5, 5))
+                                                  width=230, margin=(5, 5), color="primary", variant="outline")
         self.about = pn.widgets.TooltipIcon(value="", margin=(12, 5))  # what the drawing shows, without taking a line
 
         # the sources go to the callback as two lists, looped over in animate.js
