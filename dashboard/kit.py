@@ -59,12 +59,12 @@ def _forget(doc, page) -> None:
     indicators = getattr(pn_state, "_indicators", [])
     if page.busy_indicator in indicators:
         indicators.remove(page.busy_indicator)
-    ref = getattr(page, "_refs", {}).pop(doc, None)
-    if ref is not None and ref in getattr(pn_state, "_fake_roots", []):
-        pn_state._fake_roots.remove(ref)
+    getattr(page, "_refs", {}).pop(doc, None)
     views = getattr(pn_state, "_views", {})
     for ref in [ref for ref, entry in views.items() if entry[2] is doc]:
         del views[ref]
+        if ref in getattr(pn_state, "_fake_roots", []):
+            pn_state._fake_roots.remove(ref)
     for name in ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets"):
         getattr(pn_state, name, {}).pop(doc, None)
 

@@ -1,0 +1,100 @@
+"""The sidebar's bare Bokeh models (dashboard.kit): drawn as Panel draws its widgets, and leaving nothing behind."""
+
+from __future__ import annotations
+
+import gc
+import weakref
+
+import panel as pn
+from bokeh.document import Document
+from bokeh.models import Slider, Tooltip
+from panel.io.state import set_curdoc, state as pn_state
+
+from dashboard.app import OfflineFast
+from dashboard.kit import Kit, looks
+
+
+def _panel_model(widget) -> object:
+    """The Bokeh model Panel renders for ``widget`` in the dashboard's design (in a sidebar, as the page's)."""
+    doc = Document()
+    with set_curdoc(doc):
+        page = pn.template.FastListTemplate(sidebar=[pn.Column(widget)], design=OfflineFast, theme_toggle=False)
+        page.server_doc(doc)
+    return next(iter(widget._models.values()))[0]
+
+
+def _sheets(model) -> list[str]:
+    return [s if isinstance(s, str) else s.url for s in model.stylesheets]
+
+
+def test_a_kit_slider_is_drawn_as_panels_slider():
+    ours = Kit().slider("k [N/m]", 0.0, 10.0, 5.0, 0.5, sizing_mode="stretch_width")
+    theirs = _panel_model(pn.widgets.FloatSlider(label="k [N/m]", start=0.0, end=10.0, value=5.0, step=0.5,
+                                                 sizing_mode="stretch_width"))
+    assert isinstance(ours, Slider) and type(ours) is type(theirs)
+    assert _sheets(ours) == _sheets(theirs)
+    for prop in ("css_classes", "margin", "sizing_mode", "title", "start", "end", "value", "step"):
+        assert getattr(ours, prop) == getattr(theirs, prop), prop
+
+
+def test_a_kit_card_is_drawn_as_panels_card():
+    ours = Kit().card("Tires", [])
+    theirs = _panel_model(pn.Card(title="Tires", sizing_mode="stretch_width"))
+    for a, b in [(ours, theirs), (ours.children[0], theirs.children[0]), (ours.children[0].children[0], theirs.children[0].children[0])]:
+        assert type(a) is type(b)
+        assert _sheets(a) == _sheets(b)
+        for prop in ("css_classes", "margin", "sizing_mode", "align"):
+            assert getattr(a, prop) == getattr(b, prop), (type(a).__name__, prop)
+    assert ours.children[0].children[0].text == theirs.children[0].children[0].text  # the escaped <h3> title
+
+
+def test_every_sidebar_tooltip_stays_in_the_browser():
+    """BokehJS gives a shown input's description a DOM element as its target: a synced one would send it and break the page."""
+    from dashboard.controls import Controls
+    from dashboard.state import create_state
+
+    controls = Controls(state=create_state())
+    sidebar = controls.__panel__().object
+    for title in controls.cards:
+        controls.open(title)
+    tooltips = [m for m in sidebar.references() if isinstance(m, Tooltip)]
+    assert len(tooltips) >= 20
+    assert [t for t in tooltips if t.syncable] == []
+
+
+def test_reading_the_looks_leaves_nothing_in_panels_state(monkeypatch):
+    """The scratch page Panel renders the samples into is forgotten, and its document freed."""
+    import bokeh.document
+
+    made = []
+
+    class Recorded(Document):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(weakref.ref(self))
+
+    names = ("_views", "_indicators", "_fake_roots", "_stylesheets", "_locations", "_templates")
+    before = {name: len(getattr(pn_state, name, ())) for name in names}
+    monkeypatch.setattr(bokeh.document, "Document", Recorded)
+    looks.cache_clear()
+    try:
+        assert looks()["slider"]["stylesheets"]
+        gc.collect()
+        assert {name: len(getattr(pn_state, name, ())) for name in names} == before
+        assert made and all(ref() is None for ref in made), "the scratch document is still alive"
+    finally:
+        monkeypatch.undo()
+        looks.cache_clear()
+        looks()
+
+
+def test_unbind_drops_the_models_callbacks():
+    kit = Kit()
+    seen = []
+    slider = kit.slider("x", 0.0, 1.0, 0.5, 0.1)
+    kit.on_value(slider, "value", seen.append)
+    slider.value = 0.7
+    assert seen == [0.7]  # outside a served page the change applies at once
+    kit.unbind()
+    slider.value = 0.9
+    assert seen == [0.7] and slider._callbacks == {}
