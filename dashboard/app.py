@@ -17,6 +17,7 @@ from bokeh.models import Button, CustomJS
 if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.kit import looks  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
@@ -222,6 +223,7 @@ def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     # Bokeh walks the whole model graph after every root it adds (~10 for the template): walk it once
     with doc.models.freeze():
         page = create_app().servable(title=title)
+    busy.attach(doc, page.busy_indicator)  # its spinner turns for this session's work only (Panel's turns for every session's)
     doc.js_on_event("document_ready", CustomJS(code=UNCHANGED_STYLES_JS))
     return page
 

@@ -38,7 +38,7 @@ from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
 
-from dashboard import fast_bokeh
+from dashboard import busy, fast_bokeh
 
 __all__ = ["prepare_process", "release", "track", "tracked", "when_closed"]
 
@@ -179,6 +179,8 @@ def prepare_process() -> None:
     - Bokeh recomputes every property default on each read, about half of a
       session's cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
     - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`).
+    - A session's busy spinner shows its own work only (:mod:`dashboard.busy`): Panel's
+      busy state is process-wide, and set every open session's spinner per change.
     """
     global _PREPARED
     with _LOCK:
@@ -189,5 +191,6 @@ def prepare_process() -> None:
     bokeh_settings.perform_error_diagnostics.set_value(False)
     fast_bokeh.install()
     websockets_without_delay()
+    busy.install()
     gc.collect()
     gc.freeze()

@@ -206,3 +206,20 @@ def test_websockets_send_without_nagle_delay(server):
             assert sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY)
     finally:
         client.close()
+
+
+def test_each_served_session_has_its_own_spinner(server):
+    """A served page's busy spinner is attached to its session, not to Panel's process-wide busy state."""
+    from panel.io.state import state as pn_state
+
+    from dashboard import busy
+
+    clients = [_open(server.url) for _ in range(2)]
+    try:
+        docs = [server.server_document(client.id) for client in clients]
+        spinners = [busy._spinner(doc) for doc in docs]
+        assert all(s is not None for s in spinners) and spinners[0] is not spinners[1]
+        assert busy.installed() and not any(s in pn_state._indicators for s in spinners)
+    finally:
+        for client in clients:
+            client.close()

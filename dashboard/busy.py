@@ -1,0 +1,90 @@
+"""Panel's busy indicator per browser session, not per server process.
+
+Panel (1.9) keeps one busy state for the whole process: every event any session's
+widget sends (``state._add_busy_event``) sets ``state.busy``, and that sets the
+header spinner of *every* open session.  In a class of 30, each student's
+spinner turned whenever anyone moved a slider, and every slider move paid for
+30 spinner changes on and 30 off (each a property change scheduled into another
+session's document), a cost that grows with the square of the class size.
+
+:func:`install` (once per server process) routes a busy event to the spinner of
+the session whose document is current when it starts (every Panel event and
+periodic callback runs with its session's document current); a session's
+spinner is registered with :func:`attach` and taken out of Panel's process-wide
+list.  An event with no attached session (none current, or a page that did not
+attach its spinner) goes to Panel's own handling, as before.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+
+from bokeh.document import Document
+from panel.io.state import state as pn_state
+
+__all__ = ["attach", "install", "installed"]
+
+_LOCK = threading.Lock()
+# weak both ways: a spinner refers to its document (through its Bokeh model), and a value kept strongly would keep its key
+_spinners: "weakref.WeakKeyDictionary[Document, weakref.ref]" = weakref.WeakKeyDictionary()
+_running: "weakref.WeakKeyDictionary[Document, set[str]]" = weakref.WeakKeyDictionary()
+_owner: dict[str, "weakref.ref[Document]"] = {}  # a running event's session document
+_panel: dict[str, object] = {}  # Panel's own handlers, while installed
+
+
+def attach(doc: Document, spinner) -> None:
+    """Make ``spinner`` (a Panel boolean indicator) show the busy state of ``doc``'s session only."""
+    if spinner in getattr(pn_state, "_indicators", []):
+        pn_state._indicators.remove(spinner)
+    with _LOCK:
+        _spinners[doc] = weakref.ref(spinner)
+        _running.setdefault(doc, set())
+
+
+def _spinner(doc: Document | None):
+    ref = _spinners.get(doc) if doc is not None else None
+    return ref() if ref is not None else None
+
+
+def _add_busy_event(event_id: str) -> None:
+    doc = pn_state.curdoc
+    spinner = _spinner(doc)
+    if spinner is None:
+        _panel["add"](event_id)
+        return
+    with _LOCK:
+        running = _running.setdefault(doc, set())
+        first = not running
+        running.add(event_id)
+        _owner[event_id] = weakref.ref(doc)
+    if first:
+        spinner.value = True
+
+
+def _remove_busy_event(event_id: str) -> None:
+    with _LOCK:
+        ref = _owner.pop(event_id, None)
+        doc = ref() if ref is not None else None
+        running = _running.get(doc) if doc is not None else None
+        if running is not None:
+            running.discard(event_id)
+        spinner = _spinner(doc)
+    if ref is None:
+        _panel["remove"](event_id)
+    elif spinner is not None and not running:
+        spinner.value = False
+
+
+def install() -> None:
+    """Route every later busy event of this process to its own session's spinner (idempotent)."""
+    with _LOCK:
+        if _panel:
+            return
+        _panel["add"], _panel["remove"] = pn_state._add_busy_event, pn_state._remove_busy_event
+        pn_state._add_busy_event = _add_busy_event
+        pn_state._remove_busy_event = _remove_busy_event
+
+
+def installed() -> bool:
+    return bool(_panel)
