@@ -13,15 +13,17 @@ Building and serializing a Bokeh document reads every property's default many ti
   to a browser. It reads *every* property's value, computing the defaults above, and only then
   drops the ones that were never set. Its own comment says "this should happen before get_value()".
 - Two settings (:data:`_PER_MODEL_SETTINGS`) are looked up in the environment for each model.
+- ``Model.ref`` makes a new ``{"id": ...}`` at every read, and every message sent reads the ref
+  of every model the browser already has, into a new dict (``Serializer.__init__``).
 
 The defaults depend only on a class and a property, which never change once defined.
 :func:`install` therefore memoizes them: an immutable default is shared, and an empty list or
 dict default is still a new container for each model. It also reads the theme values directly,
 makes the serializer skip unset properties before reading them (a property without a default is
-still read, so that an unset one raises as before), and fixes the two settings at their current
-values. The documents and messages are the same: ``tests/test_fast_bokeh.py`` builds and
-serializes the whole page with and without it and compares. :func:`uninstall` restores Bokeh's
-own functions.
+still read, so that an unset one raises as before), keeps each model's ref, looks a known model
+up when a message meets it, and fixes the two settings at their current values. The documents
+and messages are the same: ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and
+a patch of it, with and without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
 
 from __future__ import annotations
@@ -34,7 +36,9 @@ from bokeh.core.has_props import HasProps
 from bokeh.core.property.bases import Property
 from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
 from bokeh.core.property.singletons import Undefined
+from bokeh.core.serialization import Serializer
 from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
+from bokeh.model import Model
 from bokeh.settings import settings as bokeh_settings
 
 __all__ = ["install", "installed", "is_installed", "uninstall"]
@@ -46,6 +50,8 @@ _ORIGINAL: dict[str, Any] = {
     "has_unstable_default": PropertyDescriptor.has_unstable_default,
     "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
+    "ref": Model.__dict__["ref"],
+    **{f"serializer.{name}": Serializer.__dict__[name] for name in ("__init__", "has_ref", "add_ref", "get_ref")},
 }
 _EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet)
 
@@ -145,6 +151,49 @@ def _themed_values(self: HasProps) -> dict[str, Any] | None:
     return self.__dict__.get("__themed_values__")
 
 
+def _ref(self: Model) -> dict[str, Any]:
+    # Bokeh makes a new {"id": ...} for every read: each message it sends reads the ref of every model the
+    # browser already has (Serializer(references=...)), ~850 here, about a tenth of a slider update's CPU.
+    # A model's id never changes, and neither Bokeh nor Panel changes a ref it was given.
+    ref = self.__dict__.get("_fast_bokeh_ref")
+    if ref is None or ref["id"] != self._id:
+        ref = self.__dict__["_fast_bokeh_ref"] = {"id": self._id}
+    return ref
+
+
+# Bokeh's Serializer starts every message with {id(model): model.ref} of every model the browser
+# already has (references=doc.models.synced_references, ~850 here): a tenth of a slider update's
+# CPU for messages that encode a few dozen models.  These look a model up in that set when it is
+# met instead; a ref added while encoding (a new model) is kept as in Bokeh.
+def _serializer_init(self: Serializer, *, references=frozenset(), deferred: bool = True, check_circular: bool = False) -> None:
+    self._known = references if isinstance(references, (set, frozenset)) else set(references)
+    self._references = {}
+    self._deferred = deferred
+    self._check_circular = check_circular
+    self._circular = {}
+    self._buffers = []
+
+
+def _serializer_get_ref(self: Serializer, obj: Any) -> dict[str, Any] | None:
+    ref = self._references.get(id(obj))
+    if ref is None and isinstance(obj, Model) and obj in self._known:
+        return obj.ref
+    return ref
+
+
+def _serializer_has_ref(self: Serializer, obj: Any) -> bool:
+    return _serializer_get_ref(self, obj) is not None
+
+
+def _serializer_add_ref(self: Serializer, obj: Any, ref: dict[str, Any]) -> None:
+    assert not _serializer_has_ref(self, obj)
+    self._references[id(obj)] = ref
+
+
+_SERIALIZER = {"__init__": _serializer_init, "has_ref": _serializer_has_ref, "add_ref": _serializer_add_ref,
+               "get_ref": _serializer_get_ref}
+
+
 #: Settings Bokeh reads for every model it creates (``simple_ids``, in ``make_id``) or serializes;
 #: each read looks the environment up (``os.environ``) and the config files.
 _PER_MODEL_SETTINGS = ("simple_ids", "serialize_include_defaults")
@@ -170,6 +219,9 @@ def install() -> None:
     PropertyDescriptor.has_unstable_default = _has_unstable_default
     HasProps.query_properties_with_values = _query_properties_with_values
     HasProps.themed_values = _themed_values
+    Model.ref = property(_ref)
+    for name, fn in _SERIALIZER.items():
+        setattr(Serializer, name, fn)
 
 
 def uninstall() -> None:
@@ -179,6 +231,9 @@ def uninstall() -> None:
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
     HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
+    Model.ref = _ORIGINAL["ref"]
+    for name in _SERIALIZER:
+        setattr(Serializer, name, _ORIGINAL[f"serializer.{name}"])
     _overridden_defaults.cache_clear()
     _required.cache_clear()
     while _FROZEN:

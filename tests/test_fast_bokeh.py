@@ -39,7 +39,11 @@ def _canonical(doc: Document) -> str:
             return {"buffer": obj.id, "bytes": obj.to_bytes().hex()}
         return obj
 
-    text = json.dumps(walk(doc.to_json(deferred=False)), sort_keys=True)
+    return _positional(json.dumps(walk(doc.to_json(deferred=False)), sort_keys=True))
+
+
+def _positional(text: str) -> str:
+    """Bokeh's ids and Panel's counters replaced by their order of appearance."""
     ids: dict[str, str] = {}
     text = re.sub(r"\bp\d{2,}\b", lambda m: ids.setdefault(m.group(0), f"#{len(ids)}"), text)  # Bokeh's model ids
     text = re.sub(r"-\d{9,}\b", "-#", text)  # Panel's id()-based names
@@ -63,6 +67,53 @@ def test_the_whole_page_is_built_and_serialized_the_same(whole_page):
     assert memo == own
     with installed(False):  # Bokeh's own serializer on the memo-built document
         assert _canonical(doc) == own
+
+
+def _events(doc: Document, change) -> list:
+    events = []
+    doc.on_change(events.append)
+    change()
+    doc.remove_on_change(events.append)
+    return events
+
+
+def _patch_message(doc: Document, events: list) -> tuple[str, list[str]]:
+    """The PATCH-DOC message (content and buffers) that ``events`` of a served document send."""
+    from bokeh.protocol import Protocol
+
+    new_models = set(doc.models._new_models)
+    message = Protocol().create("PATCH-DOC", events)
+    doc.models._new_models = new_models  # as before the message: the same message can be made again
+    return _positional(message.content_json), [buffer.to_bytes().hex() for buffer in message.buffers]
+
+
+def test_a_patch_is_serialized_the_same(whole_page):
+    """A change's message: known models as refs, a new model in full, data as buffers (Bokeh's own Serializer vs the memo)."""
+    import numpy as np
+    from bokeh.models import ColumnDataSource, Line
+
+    with installed(True):
+        doc = _page(whole_page)
+    doc.models.flush_synced()  # every model is known to the browser, as after the page was sent
+    figure = next(m for m in doc.models if isinstance(m, Plot) and m.renderers)
+    source = next(m for m in doc.models if isinstance(m, ColumnDataSource) and "y" in m.data)
+
+    def change():
+        source.data = {"x": [0.0, 1.0, 2.0], "y": [0.5, -0.5, 0.25]}
+        figure.title.text = "changed"
+        figure.add_glyph(ColumnDataSource({"x": [0, 1], "y": [1, 0]}), Line(x="x", y="y"))  # new models
+
+    def data():
+        source.data = {"x": np.arange(5.0), "y": np.linspace(0, 1, 5)}  # buffers
+
+    changes = [_events(doc, change), _events(doc, data)]
+    messages = {}
+    for enabled in (False, True):
+        with installed(enabled):
+            messages[enabled] = [_patch_message(doc, events) for events in changes]
+    assert '"changed"' in messages[False][0][0] and '"name":"GlyphRenderer"' in messages[False][0][0]
+    assert messages[False][1][1], "the data went as buffers"
+    assert messages[True] == messages[False]
 
 
 def _comparable(value):
@@ -168,9 +219,20 @@ def test_an_unset_required_property_still_refuses_to_serialize():
                 lambda _: True, include_defaults=False, include_undefined=True)
 
 
+def test_a_models_ref_is_its_id_and_kept():
+    from bokeh.models import Slider
+
+    with fast_bokeh.installed():
+        slider = Slider(start=0, end=1, value=0.5)
+        assert slider.ref == {"id": slider.id} and slider.ref is slider.ref
+    with fast_bokeh.installed(False):
+        assert slider.ref == {"id": slider.id} and slider.ref is not slider.ref  # Bokeh's own: a new dict each read
+
+
 def test_uninstall_restores_bokehs_functions():
     from bokeh.core.has_props import HasProps
     from bokeh.core.property.bases import Property
+    from bokeh.model import Model
 
     before = fast_bokeh.is_installed()
     fast_bokeh.install()
@@ -181,5 +243,6 @@ def test_uninstall_restores_bokehs_functions():
     assert Property.themed_default is fast_bokeh._ORIGINAL["themed_default"]
     assert HasProps.query_properties_with_values is fast_bokeh._ORIGINAL["query_properties_with_values"]
     assert HasProps.__dict__["_overridden_defaults"] is fast_bokeh._ORIGINAL["overridden_defaults"]
+    assert Model.__dict__["ref"] is fast_bokeh._ORIGINAL["ref"]
     if before:
         fast_bokeh.install()
