@@ -9,10 +9,12 @@ median printed against the issue's goal:
   the first animation frame after the new "B z_ch" trace arrived (BokehJS paints
   a changed plot in the next frame), one press at a time on an idle page;
 - tab opening: a click on a tab header until its plots are drawn and the server is idle;
-- the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser.
+- the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser;
+- the Design study's default 40x40 map (3,200 evaluations): from the Run click to the "Done" status
+  in the browser (sent right after the map's data).
 
     python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 CSV exports
-    python benchmarks/bench_browser.py --presses 41 --csv 0
+    python benchmarks/bench_browser.py --presses 41 --csv 0 --maps 0
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 GOAL_KEY_MS = 150.0
 GOAL_CSV_S = 1.0
 GOAL_TAB_MS = 1000.0  # not an issue goal: what a class would call instant enough for a tab
+GOAL_MAP_S = 2.0  # the design-study issue: the 40x40 map within 2 s of Run
 TABS = ("Tire loads", "Frequency response", "Ride comfort & loads", "Modes")
 
 READY_JS = """() => { const d = window.Bokeh && Bokeh.documents && Bokeh.documents[0];
@@ -112,6 +115,34 @@ def tab_open_ms(page, title: str) -> float:
     return 1e3 * (time.perf_counter() - t0)
 
 
+#: Records every text the study's status line shows from now on (as tests/browser/test_study_browser.py does).
+ARM_STATUS_JS = """() => {
+  const m = [...Bokeh.documents[0].all_models]
+    .find(m => Array.isArray(m.css_classes) && m.css_classes.includes('study-status'));
+  window.__status = [];
+  if (m && !window.__status_armed) { m.properties.text.change.connect(() => window.__status.push(m.text)); window.__status_armed = true; }
+  return m != null;
+}"""
+DONE_JS = "() => window.__status.some(t => /Done: 3,200 evaluations/.test(t))"
+
+
+def study_map_seconds(page, runs: int) -> list[float]:
+    tab(page, "Design study").click()
+    run = page.get_by_role("button", name="Run", exact=True)
+    run.wait_for(timeout=60_000)
+    page.wait_for_function(IDLE_JS, timeout=60_000)
+    page.wait_for_timeout(500)  # the study threads load their compiled kernels when the tab is first built
+    times = []
+    for _ in range(runs):
+        assert page.evaluate(ARM_STATUS_JS), "no study status line"
+        t0 = time.perf_counter()
+        run.click()
+        page.wait_for_function(DONE_JS, polling=20, timeout=120_000)  # sent after the map's data
+        times.append(time.perf_counter() - t0)
+        page.wait_for_function(IDLE_JS, timeout=120_000)
+    return times
+
+
 def csv_seconds(page) -> float:
     button = page.get_by_text("Download time traces (CSV)")
     button.wait_for(timeout=60_000)
@@ -129,6 +160,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--presses", type=int, default=21)
     parser.add_argument("--csv", type=int, default=3, help="CSV exports (0: none)")
+    parser.add_argument("--maps", type=int, default=3, help="Design study 40x40 maps (0: none)")
     args = parser.parse_args()
     exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
     os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
@@ -150,6 +182,11 @@ def main() -> int:
             for title in TABS:
                 ms = tab_open_ms(page, title)
                 rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
+            if args.maps:
+                times = study_map_seconds(page, args.maps)
+                med = statistics.median(times)
+                rows.append(("Design study 40x40 map, Run -> done", f"median {med:.2f} s ({', '.join(f'{t:.2f}' for t in times)})",
+                             f"<= {GOAL_MAP_S:.0f} s", med / GOAL_MAP_S))
             if args.csv:
                 page.goto(server.url + "?duration=120&dt=0.001&tab=files")
                 page.get_by_text("Download time traces (CSV)").wait_for(timeout=120_000)
