@@ -17,7 +17,7 @@ from bokeh.models import Column, Row
 
 from model import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
 
-from .kit import Kit
+from .kit import Kit, markdown_html
 from .sessions import when_closed
 from .state import COMPARISONS, SessionState
 
@@ -38,7 +38,7 @@ def set_slider(widget, value: float) -> None:
         widget.update(start=min(widget.start, value), end=max(widget.end, value), value=value)
 
 
-def _checked(state: SessionState, name: str, read, write):
+def _checked(state: SessionState, name: str, write):
     """The handler of a typed-in box for the setting ``name``: the state checks the value and says in ``error``
     what is allowed when it refuses one; the box then returns to the value in use."""
     def typed(new):
@@ -57,7 +57,7 @@ def checked_input(state: SessionState, name: str, label: str, **kwargs) -> pn.wi
     """
     cls = pn.widgets.IntInput if isinstance(state.param[name], param.Integer) else pn.widgets.FloatInput
     box = cls(label=label, value=getattr(state, name), description=state.param[name].doc, **kwargs)
-    typed = _checked(state, name, lambda: box.value, lambda v: setattr(box, "value", v))
+    typed = _checked(state, name, lambda v: setattr(box, "value", v))
     box.param.watch(lambda e: typed(e.new), "value")
     state.param.watch(lambda e: setattr(box, "value", e.new), name)
     return box
@@ -102,7 +102,7 @@ class Controls(pn.viewable.Viewer):
         self.distances = self.kit.markdown("", styles={"font-size": "9pt"}, margin=(0, 5))
         self.reset = self.kit.button("Reset to defaults", s.reset, button_type="warning", sizing_mode="stretch_width")
         self.preset_note = self.kit.markdown(PRESETS[s.preset]["source"], styles={"font-size": "8.5pt"})
-        s.param.watch(lambda e: setattr(self.preset_note, "text", self.kit.markdown(PRESETS[e.new]["source"]).text), "preset")
+        s.param.watch(lambda e: setattr(self.preset_note, "text", markdown_html(PRESETS[e.new]["source"])), "preset")
         s.param.watch(self._sync, "values")
         self._sync()
         self.road_seed_box = self._checked_box("road_seed", "random seed (0-10000)")
@@ -153,7 +153,7 @@ class Controls(pn.viewable.Viewer):
     def _checked_box(self, name: str, label: str):
         s = self.state
         box = self.kit.int_input(label, getattr(s, name), description=s.param[name].doc, sizing_mode="stretch_width")
-        typed = _checked(s, name, lambda: box.value, lambda v: setattr(box, "value", v))
+        typed = _checked(s, name, lambda v: setattr(box, "value", v))
         self.kit.on_value(box, "value", typed)
         s.param.watch(lambda e: setattr(box, "value", e.new), name)
         return box
