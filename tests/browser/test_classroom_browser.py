@@ -32,28 +32,35 @@ BOX_JS = """(name) => {
 }"""
 
 
-def test_projector_shows_side_view_and_plots_together(browser, browser_context_args, server):
-    """At 1280x720 the side view stays on screen while the plots scroll under it."""
+@pytest.fixture
+def projector_page(browser, browser_context_args, server):
+    """The dashboard open and idle in a 1280x720 window (a classroom projector), with its page-error watch."""
     context = browser.new_context(**{**browser_context_args, "viewport": {"width": 1280, "height": 720}})
     try:
         page = context.new_page()
         watch = PageWatch(page)
         open_dashboard(page, server.url)
         wait_server_idle(page)
-        side = page.evaluate(BOX_JS, "side view")
-        assert side["top"] >= 0 and side["bottom"] <= 720 * 0.6, f"the side view takes too much of the screen: {side}"
-        # scroll the plots until the wheels plot (row 3 of the time tab) is in view, as a user scrolls to it
-        page.evaluate("""() => { const d = Bokeh.documents[0];
-          const fig = [...d.all_models].find(m => Array.isArray(m.renderers) && m.renderers.some(r => r.name === 'A z_w1'));
-          Bokeh.index.find_one(fig).el.scrollIntoView({block: 'end'}); }""")
-        page.wait_for_timeout(300)
-        wheels = page.evaluate(BOX_JS, "A z_w1")
-        side_after = page.evaluate(BOX_JS, "side view")
-        assert wheels["top"] >= side_after["bottom"] - 1 and wheels["bottom"] <= 720, (wheels, side_after)
-        assert 0 <= side_after["top"] and side_after["bottom"] <= 720, f"the side view scrolled away: {side_after}"
+        yield page
         watch.check()
     finally:
         context.close()
+
+
+def test_projector_shows_side_view_and_plots_together(projector_page):
+    """At 1280x720 the side view stays on screen while the plots scroll under it."""
+    page = projector_page
+    side = page.evaluate(BOX_JS, "side view")
+    assert side["top"] >= 0 and side["bottom"] <= 720 * 0.6, f"the side view takes too much of the screen: {side}"
+    # scroll the plots until the wheels plot (row 3 of the time tab) is in view, as a user scrolls to it
+    page.evaluate("""() => { const d = Bokeh.documents[0];
+      const fig = [...d.all_models].find(m => Array.isArray(m.renderers) && m.renderers.some(r => r.name === 'A z_w1'));
+      Bokeh.index.find_one(fig).el.scrollIntoView({block: 'end'}); }""")
+    page.wait_for_timeout(300)
+    wheels = page.evaluate(BOX_JS, "A z_w1")
+    side_after = page.evaluate(BOX_JS, "side view")
+    assert wheels["top"] >= side_after["bottom"] - 1 and wheels["bottom"] <= 720, (wheels, side_after)
+    assert 0 <= side_after["top"] and side_after["bottom"] <= 720, f"the side view scrolled away: {side_after}"
 
 
 def test_link_restores_state_and_reload_keeps_it(page: Page, server):
@@ -148,24 +155,16 @@ def test_csv_export_of_a_long_run(page: Page, server):
 CARD_CLOSED_JS = "(group) => [...Bokeh.documents[0].all_models].some(m => m.name === group && m.collapsed === true)"
 
 
-def test_the_open_sidebar_fits_its_width(browser, browser_context_args, server):
+def test_the_open_sidebar_fits_its_width(projector_page):
     """With every card open, at 1280x720, no control sticks out of the sidebar (it never scrolls sideways)."""
-    context = browser.new_context(**{**browser_context_args, "viewport": {"width": 1280, "height": 720}})
-    try:
-        page = context.new_page()
-        watch = PageWatch(page)
-        open_dashboard(page, server.url)
-        wait_server_idle(page)
-        for group in GROUPS:  # the closed ones: a click on an open card's header would close it
-            if page.evaluate(CARD_CLOSED_JS, group):
-                page.locator(".card-header", has_text=group).first.click()
-        expect(slider(page, "k_t3")).to_have_count(1)  # the last card's rows are in
-        page.wait_for_timeout(300)
-        width, client = page.evaluate("() => { const e = document.querySelector('#sidebar'); return [e.scrollWidth, e.clientWidth]; }")
-        assert width <= client, f"the sidebar's content is {width} px wide in {client} px"
-        watch.check()
-    finally:
-        context.close()
+    page = projector_page
+    for group in GROUPS:  # the closed ones: a click on an open card's header would close it
+        if page.evaluate(CARD_CLOSED_JS, group):
+            page.locator(".card-header", has_text=group).first.click()
+    expect(slider(page, "k_t3")).to_have_count(1)  # the last card's rows are in
+    page.wait_for_timeout(300)
+    width, client = page.evaluate("() => { const e = document.querySelector('#sidebar'); return [e.scrollWidth, e.clientWidth]; }")
+    assert width <= client, f"the sidebar's content is {width} px wide in {client} px"
 
 
 def test_a_closed_parameter_card_opens_with_working_sliders(page: Page, server):
