@@ -160,7 +160,10 @@ def test_the_open_sidebar_fits_its_width(projector_page):
     page = projector_page
     for group in GROUPS:  # the closed ones: a click on an open card's header would close it
         if page.evaluate(CARD_CLOSED_JS, group):
+            # one card at a time, the page idle: a card filled while the next is clicked shifts the headers under the pointer
             page.locator(".card-header", has_text=group).first.click()
+            page.wait_for_function(f"(group) => !({CARD_CLOSED_JS})(group)", arg=group, timeout=TIMEOUT_MS)
+            wait_server_idle(page)
     expect(slider(page, "k_t3")).to_have_count(1)  # the last card's rows are in
     page.wait_for_timeout(300)
     width, client = page.evaluate("() => { const e = document.querySelector('#sidebar'); return [e.scrollWidth, e.clientWidth]; }")
