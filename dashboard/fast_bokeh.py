@@ -15,13 +15,17 @@ Building and serializing a Bokeh document reads every property's default many ti
 - Two settings (:data:`_PER_MODEL_SETTINGS`) are looked up in the environment for each model.
 - ``Model.ref`` makes a new ``{"id": ...}`` at every read, and every message sent reads the ref
   of every model the browser already has, into a new dict (``Serializer.__init__``).
+- A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
+  adding a root) reads every reference property through its descriptor, defaults included, and
+  runs an import statement and rebuilds the class's reference properties for every value.
 
 The defaults depend only on a class and a property, which never change once defined.
 :func:`install` therefore memoizes them: an immutable default is shared, and an empty list or
 dict default is still a new container for each model. It also reads the theme values directly,
 makes the serializer skip unset properties before reading them (a property without a default is
 still read, so that an unset one raises as before), keeps each model's ref, looks a known model
-up when a message meets it, and fixes the two settings at their current values. The documents
+up when a message meets it, walks the graph reading set values directly and skipping stable
+defaults that hold no model, and fixes the two settings at their current values. The documents
 and messages are the same: ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and
 a patch of it, with and without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
@@ -29,6 +33,7 @@ a patch of it, with and without it and compares. :func:`uninstall` restores Boke
 from __future__ import annotations
 
 import functools
+from collections import deque
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, NamedTuple
 
@@ -39,7 +44,9 @@ from bokeh.core.property.singletons import Undefined
 from bokeh.core.serialization import Serializer
 from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
 from bokeh.model import Model
+from bokeh.model import model as bokeh_model_module, util as bokeh_model_util
 from bokeh.settings import settings as bokeh_settings
+from bokeh.util.dataclasses import entries, is_dataclass
 
 __all__ = ["install", "installed", "is_installed", "uninstall"]
 
@@ -52,6 +59,8 @@ _ORIGINAL: dict[str, Any] = {
     "themed_values": HasProps.themed_values,
     "ref": Model.__dict__["ref"],
     **{f"serializer.{name}": Serializer.__dict__[name] for name in ("__init__", "has_ref", "add_ref", "get_ref")},
+    **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
+                                                                    "visit_value_and_its_immediate_references")},
 }
 _EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet)
 
@@ -194,6 +203,110 @@ _SERIALIZER = {"__init__": _serializer_init, "has_ref": _serializer_has_ref, "ad
                "get_ref": _serializer_get_ref}
 
 
+# Bokeh walks a model graph (Model.references: select, Document.add_root, the models' recompute) by reading
+# every reference property through its descriptor, with an import statement and a new dict of the class's
+# reference properties for every value it visits: ~40 walks of up to ~850 models per new session, a fifth of
+# its CPU. These walk the same graph in the same order: a set value is read directly, an unset one (its
+# default) through the descriptor as before.
+_LEAVES = frozenset({int, float, str, bool, type(None)})
+
+
+@functools.cache
+def _reference_properties(cls: type[HasProps]) -> tuple[str, ...]:
+    return tuple(cls.properties_with_refs())
+
+
+_MODEL_FREE: dict[type[HasProps], frozenset[str]] = {}
+
+
+def _model_free_defaults(obj: HasProps) -> frozenset[str]:
+    """The reference properties of ``type(obj)`` whose unthemed default is stable and holds no model.
+
+    Reading one unset has no effect and yields nothing to visit, so a walk need not read it.
+    """
+    cls = type(obj)
+    free = _MODEL_FREE.get(cls)
+    if free is None:
+        free = _MODEL_FREE[cls] = frozenset(
+            name for name in _reference_properties(cls)
+            if not (descriptor := cls.lookup(name)).has_unstable_default(obj)
+            and _is_immutable(descriptor.property.themed_default(cls, name, None)))
+    return free
+
+
+def _visit_references(obj: HasProps, visitor: Callable[[Model], None]) -> None:
+    values = obj._property_values
+    unstable = obj._unstable_default_values
+    themed = obj.__dict__.get("__themed_values__")
+    free = _model_free_defaults(obj)
+    for name in _reference_properties(type(obj)):
+        if name in values:
+            child = values[name]
+        elif themed is not None and name in themed:
+            child = getattr(obj, name)
+        else:
+            child = unstable.get(name, Undefined)
+            if child is Undefined:
+                if name in free:
+                    continue
+                child = getattr(obj, name)  # the default, made now; an unset required property raises, as in Bokeh
+        _visit_value(child, visitor)
+
+
+def _visit_immediate_value_references(value: Any, visitor: Callable[[Model], None]) -> None:
+    if isinstance(value, HasProps):
+        _visit_references(value, visitor)
+    else:
+        _visit_value(value, visitor)
+
+
+def _visit_value(obj: Any, visitor: Callable[[Model], None]) -> None:
+    typ = type(obj)
+    if typ in _LEAVES:
+        return
+    if typ is list or issubclass(typ, (list, tuple)):
+        for item in obj:
+            _visit_value(item, visitor)
+    elif issubclass(typ, dict):
+        for key, value in obj.items():
+            _visit_value(key, visitor)
+            _visit_value(value, visitor)
+    elif issubclass(typ, HasProps):
+        if issubclass(typ, Model):
+            visitor(obj)
+        else:
+            _visit_references(obj, visitor)
+    elif is_dataclass(obj):
+        for _, value in entries(obj):
+            _visit_value(value, visitor)
+
+
+def _collect_filtered_models(discard: Callable[[Model], bool] | None, *input_values: Any) -> list[Model]:
+    ids: set[str] = set()
+    collected: list[Model] = []
+    queued: deque[Model] = deque()
+    keep = (lambda obj: True) if not callable(discard) else (lambda obj: not discard(obj))
+
+    def queue_one(obj: Model) -> None:
+        if obj.id not in ids and keep(obj):
+            queued.append(obj)
+
+    for value in input_values:
+        _visit_value(value, queue_one)
+    while queued:
+        obj = queued.popleft()
+        if obj.id not in ids:
+            ids.add(obj.id)
+            collected.append(obj)
+            _visit_references(obj, queue_one)
+    return collected
+
+
+_WALK = {"collect_filtered_models": _collect_filtered_models,
+         "visit_immediate_value_references": _visit_immediate_value_references,
+         "visit_value_and_its_immediate_references": _visit_value}
+
+
 #: Settings Bokeh reads for every model it creates (``simple_ids``, in ``make_id``) or serializes;
 #: each read looks the environment up (``os.environ``) and the config files.
 _PER_MODEL_SETTINGS = ("simple_ids", "serialize_include_defaults")
@@ -222,6 +335,9 @@ def install() -> None:
     Model.ref = property(_ref)
     for name, fn in _SERIALIZER.items():
         setattr(Serializer, name, fn)
+    for name, fn in _WALK.items():
+        setattr(bokeh_model_util, name, fn)
+    bokeh_model_module.visit_value_and_its_immediate_references = _visit_value
 
 
 def uninstall() -> None:
@@ -234,8 +350,13 @@ def uninstall() -> None:
     Model.ref = _ORIGINAL["ref"]
     for name in _SERIALIZER:
         setattr(Serializer, name, _ORIGINAL[f"serializer.{name}"])
+    for name in _WALK:
+        setattr(bokeh_model_util, name, _ORIGINAL[f"util.{name}"])
+    bokeh_model_module.visit_value_and_its_immediate_references = _ORIGINAL["util.visit_value_and_its_immediate_references"]
     _overridden_defaults.cache_clear()
     _required.cache_clear()
+    _reference_properties.cache_clear()
+    _MODEL_FREE.clear()
     while _FROZEN:
         getattr(bokeh_settings, _FROZEN.pop()).unset_value()
 

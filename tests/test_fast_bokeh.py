@@ -116,6 +116,40 @@ def test_a_patch_is_serialized_the_same(whole_page):
     assert messages[True] == messages[False]
 
 
+def _walk(root: Model) -> list[str]:
+    from bokeh.model import util
+
+    return [model.id for model in util.collect_models(root)]  # the module's function: the one installed() swaps
+
+
+def test_the_whole_page_is_walked_in_bokehs_order(whole_page):
+    """Model.references, select and the document's recompute walk the graph: the same models in the same order."""
+    with installed(True):
+        doc = _page(whole_page)
+        fresh = Plot(title=Title(text="fresh"))  # its toolbar is an unset default, made when first read
+        memo = [_walk(root) for root in (fresh, *doc.roots)]
+    with installed(False):
+        own = [_walk(root) for root in (fresh, *doc.roots)]
+        everything = {model.id for model in doc.models}
+    assert memo == own
+    assert fresh.toolbar.id in memo[0]
+    assert set().union(*own[1:]) == everything and len(everything) > 800
+
+
+def test_every_model_class_is_walked_as_bokeh_walks_it():
+    for cls in _concrete_models():
+        found = {}
+        for enabled in (False, True):
+            with installed(enabled):
+                obj = cls()
+                try:
+                    walked = [type(model).__name__ for model in fast_bokeh.bokeh_model_util.collect_models(obj)]
+                except UnsetValueError as error:  # a required reference left unset stops the walk, as in Bokeh
+                    walked = f"refused: {error}".replace(obj.id, "")
+                found[enabled] = (walked, _sent(obj))
+        assert found[True] == found[False], cls.__qualified_model__
+
+
 def _comparable(value):
     if isinstance(value, Model):
         return ("model", type(value).__name__)
