@@ -37,6 +37,7 @@ from model import (
 )
 from model.linearization import METHODS, equivalent_linearization
 from model.modal import light_modes
+from model.parameters import shared_parameters
 from model.system import shared_model
 from model.time_sweep import time_domain_sweep
 from model.comfort import ride_comfort
@@ -382,7 +383,7 @@ class SessionState(param.Parameterized):
             self.result = result
 
     def _solve(self) -> Result:
-        parameters = TruckParameters(**self.values)
+        parameters = shared_parameters(self.values)
         t = time_grid(self.duration, float(self.dt))
         road, label = self._road()
         u = road.inputs(t, self.speed, axle_positions(parameters))

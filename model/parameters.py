@@ -12,6 +12,7 @@ and is much narrower than the ``bounds`` the model accepts.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 from typing import Any, Iterable
 
@@ -26,6 +27,7 @@ __all__ = [
     "GROUPS",
     "PRESETS",
     "TruckParameters",
+    "shared_parameters",
     "NONLINEAR_PARAMETERS",
     "PLAUSIBLE",
     "plausible_ranges",
@@ -428,6 +430,30 @@ class TruckParameters(param.Parameterized):
 for _spec in PARAMETER_SPECS:
     TruckParameters.param.add_parameter(_spec.name, _SpecNumber(_spec))
 del _spec
+
+
+def shared_parameters(values: dict[str, float]) -> TruckParameters:
+    """``TruckParameters(**values)``, validated and built once per distinct set of values, and shared.
+
+    Building one validates every value (~4 ms); a server re-solving at each slider move asks for
+    the same few sets again and again.  The shared instance is read-only: setting a value raises
+    ``TypeError`` (:meth:`TruckParameters.updated` gives a changed copy).  Invalid values raise
+    ``ValueError`` as the constructor does, every time.
+    """
+    try:
+        key = tuple(sorted(values.items()))
+        hash(key)
+    except TypeError:  # a value that is not a number: the constructor says which
+        return TruckParameters(**values)
+    return _shared_parameters(key)
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_parameters(items: tuple) -> TruckParameters:
+    parameters = TruckParameters(**dict(items))
+    for spec in PARAMETER_SPECS:
+        parameters.param[spec.name].constant = True
+    return parameters
 
 
 _DEFAULTS = {spec.name: spec.default for spec in PARAMETER_SPECS}

@@ -158,6 +158,7 @@ class TruckModel:
         self.A, self.B, self.Minv_C_u = state_space(matrices)
         self.outputs = self._build_outputs()
         self._discrete_cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._modes = None
 
     def __repr__(self) -> str:
         return f"TruckModel({self.variant!r}, {self.n_dof} DOF, {len(self.outputs.names)} outputs)"
@@ -231,10 +232,20 @@ class TruckModel:
 
     # -- analyses (implemented in their own modules) -------------------------------
     def modes(self):
-        """Modal analysis: see :func:`model.modal.modes`."""
-        from .modal import modes
+        """Modal analysis: see :func:`model.modal.modes`.
 
-        return modes(self)
+        Computed once per model (M, K and A never change) and shared by every caller, so its
+        arrays are read-only.
+        """
+        if self._modes is None:
+            from .modal import modes
+
+            analysis = modes(self)
+            for value in vars(analysis).values():
+                if isinstance(value, np.ndarray) and value is not self.M:  # its mass matrix is the model's own
+                    value.setflags(write=False)
+            self._modes = analysis
+        return self._modes
 
     def frequency_response(self, f_hz, outputs=None, speed=None):
         """Frequency response: see :func:`model.frequency.frequency_response`."""
