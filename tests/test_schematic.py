@@ -657,3 +657,20 @@ def test_a_slider_the_drawn_side_does_not_read_sends_nothing_and_frames_stay_tru
     assert view._pushes == pushes + 1
     np.testing.assert_array_equal(view.frames.values, schematic_frames(state.result, view.variant)[1].values)
     assert not np.array_equal(view.frames.values, before)
+
+
+def test_a_results_drawing_is_built_once_per_design_and_read_only():
+    """A speed change draws with the same (shared) drawing; another design gets its own, equal to a fresh build."""
+    slow, fast = drive(Bump(), speed=4.0, duration=1.0), drive(Bump(), speed=9.0, duration=1.0)
+    shared = result_drawing(slow, "9dof")
+    assert result_drawing(fast, "9dof") is shared
+    from model.system import same_content
+
+    fresh = drawing(slow.parameters, "9dof", road_samples=N_ROAD_SAMPLES)
+    assert same_content(shared, fresh) and shared.y0.size > 100
+    with pytest.raises(ValueError, match="read-only"):
+        shared.y0[0] = 1.0
+    moved = SimpleNamespace(**{**vars(slow), "parameters": {**slow.parameters, "s_3": slow.parameters["s_3"] + 0.3}})
+    other = result_drawing(moved, "9dof")
+    assert other is not shared and other.variant == shared.variant
+    assert not np.array_equal(other.x, shared.x)  # the geometry is read from the design (the rear axle moved)

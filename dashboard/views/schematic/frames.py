@@ -171,7 +171,18 @@ def result_drawing(result, variant: str, road: bool = True) -> Drawing:
         False: no road samples even for a distance road (mode frames: the road is flat).
     """
     samples = N_ROAD_SAMPLES if road and _distance_road(result) is not None else 0
-    return drawing(result.parameters, variant_of(result, variant), road_samples=samples)
+    return _shared_drawing(tuple(sorted(dict(result.parameters).items())), variant_of(result, variant), samples)
+
+
+@functools.lru_cache(maxsize=32)
+def _shared_drawing(values: tuple, variant: str, road_samples: int) -> Drawing:
+    # a drawing depends on the design alone: a speed or road change (every session's most frequent) redraws
+    # with the same one (~3 ms to build); shared, so its arrays are read-only
+    draw = drawing(dict(values), variant, road_samples=road_samples)
+    for value in vars(draw).values():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return draw
 
 
 def _nearest(t: np.ndarray, times: np.ndarray) -> np.ndarray:
