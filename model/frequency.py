@@ -133,6 +133,23 @@ def delayed_sum(H: np.ndarray, s: np.ndarray, delays: np.ndarray) -> np.ndarray:
     return np.einsum("for,...fr->...fo", H, phase, optimize=True)
 
 
+def _shared_transfer(model, f: np.ndarray, s: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    # H(s) depends on the model alone (the speed only delays the axles' inputs): a model keeps its last few,
+    # read-only, so a speed change (a dashboard's most frequent) does not re-form them
+    cache = getattr(model, "_transfer_cache", None)
+    if cache is None:
+        return transfer(model, s, names)
+    key = (f.tobytes(), names)
+    H = cache.get(key)
+    if H is None:
+        H = transfer(model, s, names)
+        H.setflags(write=False)
+        while len(cache) >= 4:
+            cache.pop(next(iter(cache)))
+        cache[key] = H
+    return H
+
+
 @single_blas_thread
 def frequency_response(model, f_hz, outputs=None, speed: float | None = None) -> FrequencyResponse:
     """Frequency response of ``outputs`` (default: all) on the grid ``f_hz``.
@@ -154,7 +171,7 @@ def frequency_response(model, f_hz, outputs=None, speed: float | None = None) ->
     f = _checks.frequencies(f_hz)
     names = tuple(model.outputs.names if outputs is None else outputs)
     s = 2j * np.pi * f
-    H = transfer(model, s, names)
+    H = _shared_transfer(model, f, s, names)
 
     combined = None if speed is None else delayed_sum(H, s, axle_delays(model, speed))
     units = model.outputs.units

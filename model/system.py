@@ -159,6 +159,7 @@ class TruckModel:
         self.outputs = self._build_outputs()
         self._discrete_cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._modes = None
+        self._transfer_cache: dict[tuple[bytes, tuple[str, ...]], np.ndarray] = {}  # model.frequency's H(s) by grid and outputs
 
     def __repr__(self) -> str:
         return f"TruckModel({self.variant!r}, {self.n_dof} DOF, {len(self.outputs.names)} outputs)"

@@ -515,3 +515,22 @@ def test_thousand_frequencies_vectorized(variant):
     assert fr.H.shape == (1000, len(m.outputs.names), 3)
     assert fr.combined.shape == (1000, len(m.outputs.names))
     assert np.all(np.isfinite(fr.H)) and np.all(np.isfinite(fr.combined))
+
+
+def test_a_speed_change_reuses_the_models_transfer_and_only_delays_the_axles():
+    """H(s) is formed once per model and grid (read-only); the combined response at each speed is still
+    Σ H_i·exp(−jω τ_i) with that speed's delays, as a fresh model gives it."""
+    from model.frequency import axle_delays
+
+    f = np.array([0.7, 1.9, 4.3, 11.0])
+    m = build_model(TruckParameters(), "9dof")
+    slow, fast = m.frequency_response(f, ["z_ch", "a_z_s"], speed=5.0), m.frequency_response(f, ["z_ch", "a_z_s"], speed=15.0)
+    assert fast.H is slow.H and not slow.H.flags.writeable
+    fresh = build_model(TruckParameters(), "9dof").frequency_response(f, ["z_ch", "a_z_s"], speed=15.0)
+    np.testing.assert_allclose(fast.combined, fresh.combined, rtol=1e-12)
+    s = 2j * np.pi * f
+    expected = np.einsum("for,fr->fo", fresh.H, np.exp(-s[:, None] * axle_delays(m, 15.0)[None, :]))
+    np.testing.assert_allclose(fast.combined, expected, rtol=1e-12)
+    assert not np.allclose(slow.combined, fast.combined)
+    other = m.frequency_response(f, ["z_ch", "F_t2"], speed=5.0)  # other outputs: their own H
+    np.testing.assert_allclose(other.response("z_ch", 1), slow.response("z_ch", 1), rtol=1e-12)
