@@ -15,6 +15,8 @@ Building and serializing a Bokeh document reads every property's default many ti
 - Two settings (:data:`_PER_MODEL_SETTINGS`) are looked up in the environment for each model.
 - ``Model.ref`` makes a new ``{"id": ...}`` at every read, and every message sent reads the ref
   of every model the browser already has, into a new dict (``Serializer.__init__``).
+- ``DataSpec.to_serializable`` (every color, width, x or y of every glyph sent) builds its value
+  type again without strings (``replace(String, Nothing())``), a new tree of property objects.
 - A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
   adding a root) reads every reference property through its descriptor, defaults included, and
   runs an import statement and rebuilds the class's reference properties for every value.
@@ -25,7 +27,7 @@ dict default is still a new container for each model. It also reads the theme va
 makes the serializer skip unset properties before reading them (a property without a default is
 still read, so that an unset one raises as before), keeps each model's ref, looks a known model
 up when a message meets it, walks the graph reading set values directly and skipping stable
-defaults that hold no model, and fixes the two settings at their current values. The documents
+defaults that hold no model, keeps each data spec's value type without strings, and fixes the two settings at their current values. The documents
 and messages are the same: ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and
 a patch of it, with and without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
@@ -39,10 +41,14 @@ from typing import Any, Callable, Iterator, NamedTuple
 
 from bokeh.core.has_props import HasProps
 from bokeh.core.property.bases import Property
+from bokeh.core.property.dataspec import DataSpec
 from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
+from bokeh.core.property.nothing import Nothing
+from bokeh.core.property.primitive import String
 from bokeh.core.property.singletons import Undefined
-from bokeh.core.serialization import Serializer
+from bokeh.core.property.vectorization import Field, Value
 from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
+from bokeh.core.serialization import Serializer
 from bokeh.model import Model
 from bokeh.model import model as bokeh_model_module, util as bokeh_model_util
 from bokeh.settings import settings as bokeh_settings
@@ -58,6 +64,7 @@ _ORIGINAL: dict[str, Any] = {
     "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
     "ref": Model.__dict__["ref"],
+    "dataspec_to_serializable": DataSpec.__dict__["to_serializable"],
     **{f"serializer.{name}": Serializer.__dict__[name] for name in ("__init__", "has_ref", "add_ref", "get_ref")},
     **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
                                                                     "visit_value_and_its_immediate_references")},
@@ -168,6 +175,22 @@ def _ref(self: Model) -> dict[str, Any]:
     if ref is None or ref["id"] != self._id:
         ref = self.__dict__["_fast_bokeh_ref"] = {"id": self._id}
     return ref
+
+
+def _dataspec_to_serializable(self: DataSpec, obj: HasProps, name: str, val: Any) -> Any:
+    # Bokeh's own, with its value type "without strings" made once per property instead of for every
+    # value of every model it serializes (~300 property objects built per page)
+    memo = self.__dict__.get("_fast_bokeh_value_type")
+    if memo is None or memo[0] is not self.value_type:
+        memo = self.__dict__["_fast_bokeh_value_type"] = (self.value_type, self.value_type.replace(String, Nothing()))
+    try:
+        memo[1].validate(val, False)
+        return Value(val)
+    except ValueError:
+        pass
+    if isinstance(val, str):
+        return Field(val)
+    return val
 
 
 # Bokeh's Serializer starts every message with {id(model): model.ref} of every model the browser
@@ -333,6 +356,7 @@ def install() -> None:
     HasProps.query_properties_with_values = _query_properties_with_values
     HasProps.themed_values = _themed_values
     Model.ref = property(_ref)
+    DataSpec.to_serializable = _dataspec_to_serializable
     for name, fn in _SERIALIZER.items():
         setattr(Serializer, name, fn)
     for name, fn in _WALK.items():
@@ -348,6 +372,7 @@ def uninstall() -> None:
     HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
     Model.ref = _ORIGINAL["ref"]
+    DataSpec.to_serializable = _ORIGINAL["dataspec_to_serializable"]
     for name in _SERIALIZER:
         setattr(Serializer, name, _ORIGINAL[f"serializer.{name}"])
     for name in _WALK:
