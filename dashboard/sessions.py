@@ -26,9 +26,12 @@ touches a live session, nor an object that another live document also shows.
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import gc
+import json
 import logging
+import struct
 import threading
 import weakref
 from typing import Any
@@ -120,6 +123,73 @@ def websockets_without_delay() -> None:
     WSHandler.open = open_without_delay
 
 
+def _frame(opcode: int, payload: bytes) -> bytes:
+    """One final, unmasked websocket frame (RFC 6455 5.2), as tornado writes a server's."""
+    n = len(payload)
+    if n < 126:
+        head = struct.pack("!BB", 0x80 | opcode, n)
+    elif n <= 0xFFFF:
+        head = struct.pack("!BBH", 0x80 | opcode, 126, n)
+    else:
+        head = struct.pack("!BBQ", 0x80 | opcode, 127, n)
+    return head + payload
+
+
+def dispatch_in_one_write(conn, events=None, msg=None) -> list:
+    """Panel's ``dispatch_tornado`` with a message's websocket frames written in one go.
+
+    Bokeh sends a message as 3 frames plus 2 per binary buffer, and a change's traces are ~40
+    buffers: Panel wrote each frame on its own (``write_message``: a socket write and an asyncio
+    task per frame), ~0.1 ms a frame, a third of a speed change's server CPU.  The frames are the
+    same, in the same order; with compression negotiated Panel's own function writes them.
+    """
+    from tornado.iostream import StreamClosedError
+    from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
+
+    socket = conn._socket
+    ws = getattr(socket, "ws_connection", None)
+    if not isinstance(ws, WebSocketProtocol13) or ws._compressor is not None or ws.mask_outgoing:
+        return _PANEL_DISPATCH(conn, events, msg)
+    if ws.is_closing():
+        return []
+    if msg is None:
+        if not events:
+            return []
+        msg = conn.protocol.create("PATCH-DOC", events)
+    frames = [_frame(0x1, part.encode("utf-8")) for part in (msg.header_json, msg.metadata_json, msg.content_json)]
+    for buffer in msg._buffers:
+        frames += [_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), _frame(0x2, buffer.to_bytes())]
+    data = b"".join(frames)
+    try:
+        written = ws.stream.write(data)
+    except StreamClosedError:
+        written = None
+    ws._wire_bytes_out += len(data)
+
+    async def sent() -> None:
+        if written is None:
+            raise WebSocketClosedError()
+        try:
+            await written
+        except StreamClosedError:
+            raise WebSocketClosedError() from None
+
+    return [asyncio.ensure_future(sent())]
+
+
+def websocket_messages_in_one_write() -> None:
+    """Make Panel write each patch message with :func:`dispatch_in_one_write` (idempotent)."""
+    import panel.io.document as panel_document
+
+    global _PANEL_DISPATCH
+    if panel_document.dispatch_tornado is not dispatch_in_one_write:
+        _PANEL_DISPATCH = panel_document.dispatch_tornado
+        panel_document.dispatch_tornado = dispatch_in_one_write
+
+
+_PANEL_DISPATCH = None
+
+
 def release(session_context) -> dict:
     """Session-destroyed hook: free what Panel's registries still hold of this session.
 
@@ -178,7 +248,8 @@ def prepare_process() -> None:
       ``on_change`` callback Panel registers, ~7 % of a session; Panel's are right.
     - Bokeh recomputes every property default on each read, about half of a
       session's cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
-    - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`).
+    - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`), and a
+      message's frames in one write (:func:`dispatch_in_one_write`).
     - A session's busy spinner shows its own work only (:mod:`dashboard.busy`): Panel's
       busy state is process-wide, and set every open session's spinner per change.
     """
@@ -191,6 +262,7 @@ def prepare_process() -> None:
     bokeh_settings.perform_error_diagnostics.set_value(False)
     fast_bokeh.install()
     websockets_without_delay()
+    websocket_messages_in_one_write()
     busy.install()
     gc.collect()
     gc.freeze()

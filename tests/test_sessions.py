@@ -223,3 +223,48 @@ def test_each_served_session_has_its_own_spinner(server):
     finally:
         for client in clients:
             client.close()
+
+
+def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
+    """A change's patch message, its frames written in one go (sessions.dispatch_in_one_write), is Bokeh's
+    protocol: a Bokeh client applies it and holds the server's new trace, binary buffers included."""
+    import numpy as np
+    import panel.io.document as panel_document
+    from bokeh.events import DocumentReady
+    from bokeh.models import Slider
+
+    from dashboard import sessions
+
+    client = _open(server.url)
+    try:
+        assert panel_document.dispatch_tornado is sessions.dispatch_in_one_write  # installed by the first page served
+        client.pull()  # the client's copy of the document, which the server's patches then change
+        doc = server.server_document(client.id)
+        slider = next(m for m in doc.models if isinstance(m, Slider) and m.title == "speed v [m/s]")
+        trace = next(m for m in doc.models if getattr(m, "name", None) == "A z_ch").data_source
+        mirror = client.document.get_model_by_id(trace.id)
+        before = np.array(mirror.data["y"])
+        assert before.size > 100 and np.array_equal(before, trace.data["y"])
+        # what the browser sends: the page is drawn (Panel then writes to it directly), and a slider move
+        client.document.callbacks.send_event(DocumentReady())
+        client.document.get_model_by_id(slider.id).value = slider.value + 2.0
+        deadline = time.monotonic() + TIMEOUT
+
+        def changed() -> bool:
+            y = np.asarray(mirror.data["y"])
+            return time.monotonic() > deadline or y.shape != before.shape or not np.array_equal(y, before)
+
+        def run_client_until(predicate) -> None:  # the client applies messages while its loop runs
+            loop = client._connection._loop
+            stop = loop.call_later(TIMEOUT, loop.stop)
+            client._connection._loop_until(predicate)
+            loop.remove_timeout(stop)
+
+        run_client_until(changed)
+        run_client_until(lambda: time.monotonic() > deadline or np.array_equal(np.asarray(mirror.data["x"]), trace.data["x"]))
+        for column in ("x", "y"):
+            received, sent = np.asarray(mirror.data[column]), np.asarray(trace.data[column])
+            assert received.dtype == np.float32 and np.array_equal(received, sent), column
+        assert not np.array_equal(np.asarray(mirror.data["y"]), before), "the new trace never arrived"
+    finally:
+        client.close()
