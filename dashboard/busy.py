@@ -39,7 +39,6 @@ def attach(doc: Document, spinner) -> None:
         pn_state._indicators.remove(spinner)
     with _LOCK:
         _spinners[doc] = weakref.ref(spinner)
-        _running.setdefault(doc, set())
 
 
 def _spinner(doc: Document | None):

@@ -24,14 +24,13 @@ from contextlib import contextmanager
 from typing import Callable
 
 import panel as pn
-from bokeh.models import ImportedStyleSheet, Row, Slider, Tooltip
+from bokeh.models import ImportedStyleSheet, Row, Slider, Spinner, Tooltip
 from bokeh.models.dom import HTML as DomHTML
 from panel.io.resources import patch_stylesheet
 from panel.io.state import set_curdoc, state as pn_state
 from panel.models.layout import Card
 from panel.models.markup import HTML
 from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
-from bokeh.models import Spinner
 
 __all__ = ["Kit", "looks", "markdown_html", "busy"]
 
