@@ -241,11 +241,7 @@ class TruckModel:
         if self._modes is None:
             from .modal import modes
 
-            analysis = modes(self)
-            for value in vars(analysis).values():
-                if isinstance(value, np.ndarray) and value is not self.M:  # its mass matrix is the model's own
-                    value.setflags(write=False)
-            self._modes = analysis
+            self._modes = read_only_arrays(modes(self), keep=(self.M,))  # its mass matrix is the model's own
         return self._modes
 
     def frequency_response(self, f_hz, outputs=None, speed=None):
@@ -253,6 +249,14 @@ class TruckModel:
         from .frequency import frequency_response
 
         return frequency_response(self, f_hz, outputs=outputs, speed=speed)
+
+
+def read_only_arrays(obj, keep=()):
+    """``obj`` (a dataclass) with its array fields made read-only, except those in ``keep``; for a shared result."""
+    for value in vars(obj).values():
+        if isinstance(value, np.ndarray) and not any(value is kept for kept in keep):
+            value.setflags(write=False)
+    return obj
 
 
 def same_content(a, b) -> bool:

@@ -42,6 +42,7 @@ from model.parameters import PARAMETER_SPECS
 from model.variants import VARIANTS
 from model.nonlinear import NonlinearResult
 from model.road import DistanceRoad
+from model.system import read_only_arrays
 
 from ..palette import PART_COLORS
 from .geometry import GROUPS, ROLES, STATE_COLORS, Drawing, drawing
@@ -178,11 +179,7 @@ def result_drawing(result, variant: str, road: bool = True) -> Drawing:
 def _shared_drawing(values: tuple, variant: str, road_samples: int) -> Drawing:
     # a drawing depends on the design alone: a speed or road change (every session's most frequent) redraws
     # with the same one (~3 ms to build); shared, so its arrays are read-only
-    draw = drawing(dict(values), variant, road_samples=road_samples)
-    for value in vars(draw).values():
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    return draw
+    return read_only_arrays(drawing(dict(values), variant, road_samples=road_samples))
 
 
 def _nearest(t: np.ndarray, times: np.ndarray) -> np.ndarray:
