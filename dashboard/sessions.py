@@ -40,6 +40,8 @@ from bokeh.settings import settings as bokeh_settings
 from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
+from tornado.iostream import StreamClosedError
+from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
 
 from dashboard import busy, fast_bokeh
 
@@ -143,9 +145,6 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
     task per frame), ~0.1 ms a frame, a third of a speed change's server CPU.  The frames are the
     same, in the same order; with compression negotiated Panel's own function writes them.
     """
-    from tornado.iostream import StreamClosedError
-    from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
-
     socket = conn._socket
     ws = getattr(socket, "ws_connection", None)
     if not isinstance(ws, WebSocketProtocol13) or ws._compressor is not None or ws.mask_outgoing:
