@@ -27,9 +27,10 @@ dict default is still a new container for each model. It also reads the theme va
 makes the serializer skip unset properties before reading them (a property without a default is
 still read, so that an unset one raises as before), keeps each model's ref, looks a known model
 up when a message meets it, walks the graph reading set values directly and skipping stable
-defaults that hold no model, keeps each data spec's value type without strings, and fixes the two settings at their current values. The documents
-and messages are the same: ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and
-a patch of it, with and without it and compares. :func:`uninstall` restores Bokeh's own functions.
+defaults that hold no model, keeps each data spec's value type without strings, and fixes the
+two settings at their current values. The documents and messages are the same:
+``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
+without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
 
 from __future__ import annotations
@@ -228,9 +229,9 @@ _SERIALIZER = {"__init__": _serializer_init, "has_ref": _serializer_has_ref, "ad
 
 # Bokeh walks a model graph (Model.references: select, Document.add_root, the models' recompute) by reading
 # every reference property through its descriptor, with an import statement and a new dict of the class's
-# reference properties for every value it visits: ~40 walks of up to ~850 models per new session, a fifth of
-# its CPU. These walk the same graph in the same order: a set value is read directly, an unset one (its
-# default) through the descriptor as before.
+# reference properties for every value it visits: ~40 walks of up to ~850 models per new session, about an
+# eighth of its CPU (adding the page to its document: ~200 -> ~115 ms). These walk the same graph in the
+# same order: a set value is read directly, an unset one (its default) through the descriptor as before.
 _LEAVES = frozenset({int, float, str, bool, type(None)})
 
 
