@@ -125,8 +125,8 @@ def websockets_without_delay() -> None:
     WSHandler.open = open_without_delay
 
 
-def _frame(opcode: int, payload: bytes) -> bytes:
-    """One final, unmasked websocket frame (RFC 6455 5.2), as tornado writes a server's."""
+def _frame(opcode: int, payload: bytes) -> tuple[bytes, bytes]:
+    """One final, unmasked websocket frame (RFC 6455 5.2), as tornado writes a server's: its header and payload."""
     n = len(payload)
     if n < 126:
         head = struct.pack("!BB", 0x80 | opcode, n)
@@ -134,7 +134,7 @@ def _frame(opcode: int, payload: bytes) -> bytes:
         head = struct.pack("!BBH", 0x80 | opcode, 126, n)
     else:
         head = struct.pack("!BBQ", 0x80 | opcode, 127, n)
-    return head + payload
+    return head, payload
 
 
 def dispatch_in_one_write(conn, events=None, msg=None) -> list:
@@ -155,10 +155,10 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
         if not events:
             return []
         msg = conn.protocol.create("PATCH-DOC", events)
-    frames = [_frame(0x1, part.encode("utf-8")) for part in (msg.header_json, msg.metadata_json, msg.content_json)]
+    parts = [part for text in (msg.header_json, msg.metadata_json, msg.content_json) for part in _frame(0x1, text.encode("utf-8"))]
     for buffer in msg._buffers:
-        frames += [_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), _frame(0x2, buffer.to_bytes())]
-    data = b"".join(frames)
+        parts += [*_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), *_frame(0x2, buffer.to_bytes())]
+    data = b"".join(parts)  # the message's one copy (a frame's header and payload are not joined first)
     try:
         written = ws.stream.write(data)
     except StreamClosedError:
