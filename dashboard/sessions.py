@@ -142,8 +142,9 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
 
     Bokeh sends a message as 3 frames plus 2 per binary buffer, and a change's traces are ~40
     buffers: Panel wrote each frame on its own (``write_message``: a socket write and an asyncio
-    task per frame), ~0.1 ms a frame, a third of a speed change's server CPU.  The frames are the
-    same, in the same order; with compression negotiated Panel's own function writes them.
+    task per frame), ~0.1 ms a frame; measured, a speed change's server CPU fell from ~50 to
+    ~45 ms.  The frames are the same, in the same order; with compression negotiated Panel's own
+    function writes them.
     """
     socket = conn._socket
     ws = getattr(socket, "ws_connection", None)
@@ -155,7 +156,8 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
         if not events:
             return []
         msg = conn.protocol.create("PATCH-DOC", events)
-    parts = [part for text in (msg.header_json, msg.metadata_json, msg.content_json) for part in _frame(0x1, text.encode("utf-8"))]
+    texts = (msg.header_json, msg.metadata_json, msg.content_json)
+    parts = [part for text in texts for part in _frame(0x1, text.encode("utf-8"))]
     for buffer in msg._buffers:
         parts += [*_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), *_frame(0x2, buffer.to_bytes())]
     data = b"".join(parts)  # the message's one copy (a frame's header and payload are not joined first)
