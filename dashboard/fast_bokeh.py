@@ -20,6 +20,9 @@ Building and serializing a Bokeh document reads every property's default many ti
 - A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
   adding a root) reads every reference property through its descriptor, defaults included, and
   runs an import statement and rebuilds the class's reference properties for every value.
+- A property given to a new model (``Plot(x_range=...)``) is set after its old value is read, to
+  compare and to notify; for a model-valued property that read makes the default model (a
+  ``DataRange1d``, a ``Title``), which is thrown away at once: ~80 of the ~1000 models made for a page.
 
 The defaults depend only on a class and a property, which never change once defined.
 :func:`install` therefore memoizes them: an immutable default is shared, and an empty list or
@@ -28,7 +31,9 @@ makes the serializer skip unset properties before reading them (a property witho
 still read, so that an unset one raises as before), keeps each model's ref, looks a known model
 up when a message meets it, walks the graph reading set values directly and skipping stable
 defaults that hold no model, keeps each data spec's value type without strings, and fixes the
-two settings at their current values. The documents and messages are the same:
+two settings at their current values, and sets a model-valued property given to a new model
+without making its default first (nothing can observe the old value of a model under
+construction: it has no document and no callbacks yet). The documents and messages are the same:
 ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
 without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
@@ -62,6 +67,7 @@ _ORIGINAL: dict[str, Any] = {
     "overridden_defaults": HasProps.__dict__["_overridden_defaults"],
     "themed_default": Property.themed_default,
     "has_unstable_default": PropertyDescriptor.has_unstable_default,
+    "descriptor_set": PropertyDescriptor.__set__,
     "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
     "ref": Model.__dict__["ref"],
@@ -118,6 +124,33 @@ def _has_unstable_default(self: PropertyDescriptor, obj: HasProps) -> bool:
     except KeyError:
         unstable = cache[cls] = _ORIGINAL["has_unstable_default"](self, obj)
         return unstable
+
+
+#: The old value of a property set on a model under construction, instead of its default made
+#: for the purpose: it equals no value, so the set goes ahead as it did for a new default model.
+_NOT_READ = object()
+_MODEL_DEFAULTS: dict[tuple[PropertyDescriptor, type[HasProps]], bool] = {}
+
+
+def _makes_model_default(descriptor: PropertyDescriptor, cls: type[HasProps]) -> bool:
+    """Whether reading the unset property makes a new model (a default made on demand, e.g. ``InstanceDefault``)."""
+    key = (descriptor, cls)
+    makes = _MODEL_DEFAULTS.get(key)
+    if makes is None:
+        prop = descriptor.property
+        default = cls._overridden_defaults().get(descriptor.name, prop._default)
+        # made once here to see what it makes: a fresh model equals no given value
+        makes = _MODEL_DEFAULTS[key] = PropertyDescriptor.is_unstable(default) \
+            and isinstance(prop.themed_default(cls, descriptor.name, None), HasProps)
+    return makes
+
+
+def _descriptor_set(self: PropertyDescriptor, obj: HasProps, value: Any, *, setter: Any = None) -> None:
+    if obj._initialized or "_property_values" not in obj.__dict__ or self.name in obj._property_values \
+            or not _makes_model_default(self, type(obj)):
+        return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
+    # HasProps.__init__ setting a given value: Bokeh's __set__ without reading (making) the old default
+    self._set(obj, _NOT_READ, self.property.prepare_value(obj, self.name, value), setter=setter)
 
 
 @functools.cache
@@ -354,6 +387,7 @@ def install() -> None:
     HasProps._overridden_defaults = classmethod(_overridden_defaults)
     Property.themed_default = _themed_default
     PropertyDescriptor.has_unstable_default = _has_unstable_default
+    PropertyDescriptor.__set__ = _descriptor_set
     HasProps.query_properties_with_values = _query_properties_with_values
     HasProps.themed_values = _themed_values
     Model.ref = property(_ref)
@@ -370,6 +404,7 @@ def uninstall() -> None:
     HasProps._overridden_defaults = _ORIGINAL["overridden_defaults"]
     Property.themed_default = _ORIGINAL["themed_default"]
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
+    PropertyDescriptor.__set__ = _ORIGINAL["descriptor_set"]
     HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
     Model.ref = _ORIGINAL["ref"]
@@ -383,6 +418,7 @@ def uninstall() -> None:
     _required.cache_clear()
     _reference_properties.cache_clear()
     _MODEL_FREE.clear()
+    _MODEL_DEFAULTS.clear()
     while _FROZEN:
         getattr(bokeh_settings, _FROZEN.pop()).unset_value()
 

@@ -13,7 +13,7 @@ import math
 import re
 
 import pytest
-from bokeh.core.property.descriptors import UnsetValueError
+from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
 from bokeh.core.property.wrappers import PropertyValueContainer
 from bokeh.document import Document
 from bokeh.model import Model
@@ -253,6 +253,58 @@ def test_an_unset_required_property_still_refuses_to_serialize():
                 lambda _: True, include_defaults=False, include_undefined=True)
 
 
+def _made_during(build) -> list[str]:
+    """The class names of the models that ``build()`` makes."""
+    from bokeh.core.has_props import HasProps
+
+    made, init = [], HasProps.__init__
+
+    def counting(self, *args, **kwargs):
+        made.append(type(self).__name__)
+        init(self, *args, **kwargs)
+
+    HasProps.__init__ = counting
+    try:
+        build()
+    finally:
+        HasProps.__init__ = init
+    return made
+
+
+def test_a_model_given_to_a_new_model_is_set_without_making_the_default():
+    from bokeh.models import BoxAnnotation, Range1d
+
+    def build():
+        return Plot(x_range=Range1d(0, 1), title=Title(text="t"))
+
+    with installed(False):
+        own = _made_during(build)
+    with installed(True):
+        plot = build()  # the first one also makes each default once, to learn that it is a model
+        memo = _made_during(build)
+        assert plot.x_range.end == 1 and plot.title.text == "t"
+        assert Plot(title=None).title is None  # an explicit None is kept, not replaced by the default
+        assert "title" in Plot(title=None).properties_with_values(include_defaults=False)
+        box = BoxAnnotation(left=0.5)
+        assert box.left == 0.5 and type(box.right).__name__ == "Node"  # an unset one still gets its default
+    # Bokeh reads (makes) the old default of each given model: a DataRange1d and a Title thrown away
+    assert own.count("DataRange1d") == memo.count("DataRange1d") + 1
+    assert own.count("Title") == memo.count("Title") + 1
+    assert sorted(set(own)) == sorted(set(memo))
+
+
+def test_a_change_after_construction_still_reports_the_old_value():
+    from bokeh.models import Range1d
+
+    with installed(True):
+        plot = Plot(x_range=Range1d(0, 1))
+        seen = []
+        plot.on_change("x_range", lambda attr, old, new: seen.append((old, new)))
+        first, second = plot.x_range, Range1d(0, 2)
+        plot.x_range = second
+        assert seen == [(first, second)]
+
+
 def test_a_models_ref_is_its_id_and_kept():
     from bokeh.models import Slider
 
@@ -278,5 +330,6 @@ def test_uninstall_restores_bokehs_functions():
     assert HasProps.query_properties_with_values is fast_bokeh._ORIGINAL["query_properties_with_values"]
     assert HasProps.__dict__["_overridden_defaults"] is fast_bokeh._ORIGINAL["overridden_defaults"]
     assert Model.__dict__["ref"] is fast_bokeh._ORIGINAL["ref"]
+    assert PropertyDescriptor.__set__ is fast_bokeh._ORIGINAL["descriptor_set"]
     if before:
         fast_bokeh.install()
