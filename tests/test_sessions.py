@@ -197,6 +197,10 @@ def test_closed_sessions_are_released(server):
 
 def test_websockets_send_without_nagle_delay(server):
     """Every served websocket has TCP_NODELAY: a message's small frames are not held for the browser's delayed ACK."""
+    import urllib.request
+
+    # as a browser does: the page first (its session runs the app, which prepares the process), then the websocket
+    urllib.request.urlopen(server.url, timeout=TIMEOUT).read()
     client = _open(server.url)
     try:
         connections = list(server.server._tornado._clients)
