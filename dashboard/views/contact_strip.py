@@ -11,11 +11,9 @@ replaces the three sources' data.
 from __future__ import annotations
 
 import numpy as np
-from bokeh.models import (BoxAnnotation, CDSView, ColumnDataSource, FixedTicker, GroupFilter, HBar, HoverTool, LegendItem, Range1d,
-                          ResetTool)
-from bokeh.plotting import figure
+from bokeh.models import BoxAnnotation, CDSView, FixedTicker, GroupFilter, HBar, HoverTool, LegendItem, Range1d
 
-from .style import SLOT_COLORS, add_glyph, add_png_export, outside_legend, set_label, side_name, slot_color
+from .style import SLOT_COLORS, FigureParts, add_glyph, make_figure, outside_legend, set_label, side_name, slot_color
 
 #: Row of each (slot, axle), top to bottom: A axles 1-3, then B axles 1-3.
 ROWS = {(slot, axle): 5 - 3 * i - (axle - 1) for i, slot in enumerate(("A", "B")) for axle in (1, 2, 3)}
@@ -67,13 +65,11 @@ def side_intervals(vr) -> dict[str, list[tuple[int, float, float]]]:
 class ContactStrip:
     """The strip figure and its three sources (lift-off, bump stop, linear tire pulls), drawn per side."""
 
-    def __init__(self, x_range):
-        self.figure = figure(title="Tire contact and bump stops per axle (bars: when it happens)", height=240,
-                             sizing_mode="stretch_width", x_axis_label="t [s]", x_range=x_range, y_range=Range1d(-0.6, 5.6),
-                             tools="pan,xwheel_zoom,box_zoom", active_scroll="xwheel_zoom", toolbar_location="right")
-        add_png_export(self.figure)
-        self.figure.add_tools(ResetTool())
-        self.figure.toolbar.logo = None
+    def __init__(self, x_range, parts: FigureParts | None = None):
+        parts = parts if parts is not None else FigureParts()
+        self.figure = make_figure("Tire contact and bump stops per axle (bars: when it happens)", "", x_range=x_range,
+                                  y_range=Range1d(-0.6, 5.6), height=240, parts=parts,
+                                  tooltips=[("", "@what"), ("from", "@left{0.000} s"), ("to", "@right{0.000} s")])
         self.figure.title.text_font_size = "10pt"
         self.figure.yaxis.ticker = FixedTicker(ticks=sorted(ROWS.values()))
         self.figure.ygrid.grid_line_alpha = 0.3
@@ -81,13 +77,13 @@ class ContactStrip:
         # a faint band of the side's colour behind its three rows
         for slot, (bottom, top) in (("A", (2.5, 5.6)), ("B", (-0.6, 2.5))):
             self.figure.add_layout(BoxAnnotation(bottom=bottom, top=top, fill_color=SLOT_COLORS[slot], fill_alpha=0.06,
-                                                 line_alpha=0, level="underlay"))
-        self.sources = {kind: ColumnDataSource(_empty()) for kind in KINDS}
+                                                 line_alpha=0, level="underlay", handles=parts.box_handles))
+        self.sources = {kind: parts.source(_empty()) for kind in KINDS}
         #: (slot, kind) -> LegendItem; the legend lists those a side's model can show
         self.items: dict[tuple[str, str], LegendItem] = {}
         # BokehJS draws a legend swatch only for a renderer with data: each item also names a proxy
         # of one bar at NaN (never drawn), so a side's swatch shows before its first event
-        proxy_source = ColumnDataSource(dict(y=np.full(1, np.nan), left=np.full(1, np.nan), right=np.full(1, np.nan)))
+        proxy_source = parts.source(dict(y=np.full(1, np.nan), left=np.full(1, np.nan), right=np.full(1, np.nan)))
         for slot in ("A", "B"):
             colour = slot_color(slot, 0, 1)
             for kind, (label, alpha, hatch, _model) in KINDS.items():
@@ -100,8 +96,8 @@ class ContactStrip:
                 proxy = add_glyph(self.figure, HBar, proxy_source, y="y", left="left", right="right", name=f"legend {kind} {slot}",
                                   **style)
                 self.items[(slot, kind)] = LegendItem(label=f"{slot}: {SHORT[kind]}", renderers=[proxy, r])
-        self.figure.add_tools(HoverTool(tooltips=[("", "@what"), ("from", "@left{0.000} s"), ("to", "@right{0.000} s")],
-                                        renderers=[item.renderers[1] for item in self.items.values()]))
+        hover = next(tool for tool in self.figure.tools if isinstance(tool, HoverTool))
+        hover.renderers = [item.renderers[1] for item in self.items.values()]
         # below the bars, not over them (the strip is short and the bars are the point): one row per side
         self.legends = {slot: outside_legend(self.figure, self._legend_items(slot, False), ncols=2, place="below")
                         for slot in ("A", "B")}

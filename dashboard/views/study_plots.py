@@ -29,7 +29,7 @@ from model.metrics import METRICS
 from model.parameters import SPECS_BY_NAME
 from model.study import DERIVED_PARAMETERS
 
-from .style import DASH, SLOT_COLORS, WIDTH, make_figure, outside_legend, set_changed, set_label, slot_color
+from .style import DASH, SLOT_COLORS, WIDTH, FigureParts, make_figure, outside_legend, set_changed, set_label, slot_color
 
 #: B − A: purple (B lower) to orange (B higher); neither side's blue nor red.
 DIFF_PALETTE = tuple(PuOr11)
@@ -125,6 +125,7 @@ class StudyPlots:
     """
 
     def __init__(self, on_pick):
+        self._parts = FigureParts()  # the stateless models its figures share
         self.on_pick = on_pick
         self._build_sweep()
         self._build_map()
@@ -172,7 +173,7 @@ class StudyPlots:
     # -- 1-D sweep -----------------------------------------------------------------------------------
     def _build_sweep(self) -> None:
         self.sweep_source = ColumnDataSource(dict(x=[], a=[], b=[], design=[]))
-        fig = make_figure("1-D sweep", "metric", x_label="parameter", height=360, name="sweep")
+        fig = make_figure("1-D sweep", "metric", x_label="parameter", height=360, name="sweep", parts=self._parts)
         items, points = [], []
         for slot, column, marker in (("A", "a", "circle"), ("B", "b", "triangle")):
             style = dict(source=self.sweep_source, color=SLOT_COLORS[slot])
@@ -211,7 +212,7 @@ class StudyPlots:
         self.map_source = ColumnDataSource(dict(x=[], y=[], w=[], h=[], v=[], a=[], b=[], d=[], design=[]))
         self.map_mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, nan_color=NAN_COLOR)
         fig = make_figure("2-D map: press Run (×: the sliders' design)", "parameter 2", x_label="parameter 1", height=460,
-                          name="map")
+                          name="map", parts=self._parts)
         cells = fig.rect("x", "y", width="w", height="h", source=self.map_source, name="map cells",
                          fill_color={"field": "v", "transform": self.map_mapper}, line_color=None,
                          selection_line_color="black", selection_line_width=2, nonselection_fill_alpha=1.0)
@@ -279,8 +280,8 @@ class StudyPlots:
     def _build_pareto(self) -> None:
         self.pareto_source = ColumnDataSource(dict(xa=[], ya=[], xb=[], yb=[], p1=[], p2=[], design=[]))
         self.front_sources = {slot: ColumnDataSource(dict(x=[], y=[], p1=[], p2=[], design=[])) for slot in "AB"}
-        fig = make_figure("Pareto", "metric 2", x_label="metric 1", height=420, name="pareto")
-        space = make_figure("Designs", "parameter 2", x_label="parameter 1", height=420, name="pareto designs")
+        fig = make_figure("Pareto", "metric 2", x_label="metric 1", height=420, name="pareto", parts=self._parts)
+        space = make_figure("Designs", "parameter 2", x_label="parameter 1", height=420, name="pareto designs", parts=self._parts)
         items, taps, space_taps = [], [], []
         picked = dict(selection_color="black", selection_alpha=1.0, nonselection_alpha=0.15)
         for slot, marker in (("A", "circle"), ("B", "triangle")):
@@ -343,7 +344,7 @@ class StudyPlots:
         self.tornado_source = ColumnDataSource(dict(param=[], a=[], b=[], ta=[], tb=[]))  # ta, tb: 'n/a' where not finite
         self.tornado_range = FactorRange(factors=["-"])
         fig = make_figure("Local sensitivity", "parameter", x_label="elasticity [-]", y_range=self.tornado_range,
-                          height=520, name="tornado")
+                          height=520, name="tornado", parts=self._parts)
         items = []
         for slot, column, offset in (("A", "a", 0.18), ("B", "b", -0.18)):
             bars = fig.hbar(y=dodge("param", offset, range=self.tornado_range), right=column, height=0.34,
@@ -392,7 +393,7 @@ class StudyPlots:
         self.sobol_source = ColumnDataSource(dict(param=[], **columns))
         self.sobol_range = FactorRange(factors=["-"])
         fig = make_figure("Sobol indices", "parameter", x_label="Sobol index [-]", y_range=self.sobol_range, height=360,
-                          name="sobol")
+                          name="sobol", parts=self._parts)
         items = []
         for column, slot, offset, shade in SOBOL_BARS:
             y = dodge("param", offset, range=self.sobol_range)
@@ -436,7 +437,7 @@ class StudyPlots:
     # -- Monte Carlo ----------------------------------------------------------------------------------------
     def _build_mc(self) -> None:
         self.mc_source = ColumnDataSource(dict(left=[], right=[], top=[], range=[]))
-        fig = make_figure("Monte Carlo: B − A", "designs", x_label="B − A", height=340, name="monte carlo")
+        fig = make_figure("Monte Carlo: B − A", "designs", x_label="B − A", height=340, name="monte carlo", parts=self._parts)
         bars = fig.quad(left="left", right="right", bottom=0, top="top", source=self.mc_source, fill_color="#8073ac",
                         line_color="white", name="B − A")
         fig.add_layout(Span(location=0.0, dimension="height", line_color="black", line_width=2))

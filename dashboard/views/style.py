@@ -13,7 +13,13 @@ import html
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, CustomAction, CustomJS, DataRange1d, Div, HoverTool, Legend, Line, ResetTool
+from bokeh.models import (AllIndices, AllLabels, BasicTicker, BasicTickFormatter, BoxAnnotation, BoxZoomTool, CategoricalAxis,
+                          CategoricalScale, CategoricalTicker, CategoricalTickFormatter, CDSView, ColumnDataSource, CustomAction,
+                          CustomJS, DataRange1d, Div, FactorRange, Grid, HoverTool, Legend, Line, LinearAxis, LinearScale, LogAxis,
+                          LogScale, LogTicker, LogTickFormatter, PanTool, Plot, ResetTool, Title, Toolbar, UnionRenderers,
+                          WheelZoomTool)
+from bokeh.models.annotations.geometry import DEFAULT_BOX_ANNOTATION_HANDLES
+from bokeh.models.tools import DEFAULT_BOX_ZOOM_OVERLAY
 from bokeh.plotting import figure
 
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
@@ -158,6 +164,11 @@ PNG_ICON = "data:image/svg+xml;base64," + base64.b64encode(_ICON_SVG.encode()).d
 PNG_DESCRIPTION = "Save PNG (2×)"
 
 
+def _png_action(scale: int) -> CustomAction:
+    return CustomAction(icon=PNG_ICON, description=PNG_DESCRIPTION, name="png2x",
+                        callback=CustomJS(args=dict(scale=scale), code=_PNG_JS, module=False))
+
+
 def add_png_export(fig, scale: int = PNG_SCALE) -> CustomAction:
     """Add a toolbar action to ``fig`` that downloads it as a PNG re-rendered at ``scale`` × its CSS size.
 
@@ -167,33 +178,109 @@ def add_png_export(fig, scale: int = PNG_SCALE) -> CustomAction:
     for tool in fig.tools:
         if isinstance(tool, CustomAction) and tool.description == PNG_DESCRIPTION:
             return tool
-    action = CustomAction(icon=PNG_ICON, description=PNG_DESCRIPTION, name="png2x",
-                          callback=CustomJS(args=dict(figure=fig, scale=scale), code=_PNG_JS, module=False))
+    action = _png_action(scale)
+    action.callback.args = dict(figure=fig, scale=scale)
     fig.add_tools(action)
     return action
 
 
-def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, height: int = 230, **kwargs):
-    """A figure with the project's defaults, a hover readout and the 2× PNG export."""
-    fig = figure(
-        title=title,
-        height=height,
-        sizing_mode="stretch_width",
-        x_axis_label=x_label,
-        y_axis_label=y_label,
-        tools="pan,xwheel_zoom,box_zoom",
-        active_scroll="xwheel_zoom",
-        toolbar_location="right",
-        **({"x_range": x_range} if x_range is not None else {}),
-        **kwargs,
-    )
+#: Per axis kind: (scale, axis, ticker, tick formatter) classes and the ticker's minor ticks, as bokeh.plotting picks them.
+_AXES = {
+    "linear": (LinearScale, LinearAxis, BasicTicker, BasicTickFormatter, {}),
+    "log": (LogScale, LogAxis, LogTicker, LogTickFormatter, {"num_minor_ticks": 10}),
+    "categorical": (CategoricalScale, CategoricalAxis, CategoricalTicker, CategoricalTickFormatter, {}),
+}
+
+
+class FigureParts:
+    """The stateless models that the figures of one view share.
+
+    A ``bokeh.plotting.figure`` makes its own scales, tickers, tick formatters and label
+    policies, and each line its own row filter and selection policy: ~20 of a time plot's
+    ~50 models, none of which holds state (BokehJS copies a scale for each plot, and a
+    ticker or formatter computes from its arguments).  Each costs server CPU to make, walk
+    and send in every new session, and the browser as much to build.  Shared, a time plot
+    is ~30 models.  A view's figures always live in one document; never share parts
+    between views (Bokeh refuses a model in two documents).
+    """
+
+    def __init__(self) -> None:
+        self._made: dict[tuple[str, str], object] = {}
+        self.labels = AllLabels()
+        self.rows = AllIndices()
+        self.selection_policy = UnionRenderers()
+        self.box_handles = DEFAULT_BOX_ANNOTATION_HANDLES()
+
+    def _one(self, kind: str, role: int):
+        key = (kind, role)
+        if key not in self._made:
+            cls, extra = _AXES[kind][role], _AXES[kind][4] if role == 2 else {}
+            self._made[key] = cls(**extra)
+        return self._made[key]
+
+    def scale(self, kind: str):
+        return self._one(kind, 0)
+
+    def axis(self, kind: str, label: str, **props):
+        """A new axis of ``kind`` ("linear", "log", "categorical") with the shared ticker, formatter and label policy."""
+        if label:
+            props["axis_label"] = label
+        return _AXES[kind][1](ticker=self._one(kind, 2), formatter=self._one(kind, 3), major_label_policy=self.labels, **props)
+
+    def source(self, data: dict) -> ColumnDataSource:
+        """A new data source with the shared selection policy."""
+        return ColumnDataSource(data=data, selection_policy=self.selection_policy)
+
+    def view(self) -> CDSView:
+        """A renderer's view of all its source's rows (a view is per renderer: BokehJS keeps its indices on it)."""
+        return CDSView(filter=self.rows)
+
+    def box_zoom(self) -> BoxZoomTool:
+        """A box zoom tool (its overlay is per tool: each plot draws its own drag box)."""
+        overlay = BoxAnnotation(**DEFAULT_BOX_ZOOM_OVERLAY._kwargs, handles=self.box_handles)
+        return BoxZoomTool(dimensions="both", overlay=overlay)  # as bokeh.plotting makes "box_zoom"
+
+
+#: The hover readout of a plot's lines: the line's name and the point under the mouse.
+TOOLTIPS = [("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")]
+
+
+def _axis_kind(rng, axis_type: str) -> str:
+    return "categorical" if isinstance(rng, FactorRange) else axis_type
+
+
+def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, height: int = 230, *,
+                parts: FigureParts | None = None, x_axis_type: str = "linear", y_range=None, tooltips=TOOLTIPS,
+                **kwargs) -> figure:
+    """A figure with the project's defaults, a hover readout and the 2× PNG export.
+
+    The tools are pan, x-wheel zoom (active), box zoom, 2× PNG, reset and hover (with
+    ``tooltips``).  ``parts`` are the view's shared stateless models (:class:`FigureParts`);
+    without them the figure has its own.  A range not given fits the data in the browser
+    and is never sent back (BokehJS would send every new start and end, which the server
+    never reads).
+    The figure is the one ``bokeh.plotting.figure(...)`` makes with these options, with
+    every model given at construction: Bokeh's makes a default scale, range, title and
+    toolbar and then replaces each.
+    """
+    parts = parts if parts is not None else FigureParts()
+    x_range = x_range if x_range is not None else DataRange1d(syncable=False)
+    y_range = y_range if y_range is not None else DataRange1d(syncable=False)
+    x_kind, y_kind = _axis_kind(x_range, x_axis_type), _axis_kind(y_range, "linear")
+    x_axis, y_axis = parts.axis(x_kind, x_label), parts.axis(y_kind, y_label)
+    wheel = WheelZoomTool(dimensions="width")
     # the PNG action right after the gestures (before reset), and no logo: on short plots the
     # toolbar overflows into its "⋯" menu from the end
-    add_png_export(fig)
-    unsynced_auto_ranges(fig)
-    fig.add_tools(ResetTool(), HoverTool(tooltips=[("", "$name"), ("x", "@x{0.000}"), ("y", "@y{0.0000}")], mode="mouse"))
-    fig.toolbar.logo = None
-    fig.title.text_font_size = "11pt"
+    png = _png_action(scale=PNG_SCALE)
+    tools = [PanTool(), wheel, parts.box_zoom(), png, ResetTool(),
+             HoverTool(tooltips=tooltips, mode="mouse")]
+    fig = figure.__new__(figure)  # bokeh.plotting's figure (its glyph methods), built as the Plot it is
+    Plot.__init__(fig, title=Title(text=title, text_font_size="11pt"), height=height, sizing_mode="stretch_width",
+                  x_range=x_range, y_range=y_range, x_scale=parts.scale(x_kind), y_scale=parts.scale(y_kind),
+                  below=[x_axis], left=[y_axis], center=[Grid(dimension=0, axis=x_axis), Grid(dimension=1, axis=y_axis)],
+                  toolbar=Toolbar(tools=tools, active_scroll=wheel, logo=None), toolbar_location="right", **kwargs)
+    png.callback.args = dict(figure=fig, scale=PNG_SCALE)
+    fig._figure_parts = parts
     return fig
 
 
@@ -210,21 +297,10 @@ def add_glyph(fig, glyph_class, source, *, name: str | None = None, view=None, *
     shared = {f"{prefix}{key}": value for key, value in common.items()
               for prefix in ("line_", "fill_", "hatch_", "text_") if f"{prefix}{key}" in props}
     renderer = {"name": name} if name is not None else {}
-    if view is not None:
-        renderer["view"] = view
+    parts = getattr(fig, "_figure_parts", None)
+    if view is not None or parts is not None:
+        renderer["view"] = view if view is not None else parts.view()
     return fig.add_glyph(source, glyph_class(**{**shared, **kwargs}), **renderer)
-
-
-def unsynced_auto_ranges(fig) -> None:
-    """Keep the browser's automatic ranges in the browser.
-
-    BokehJS fits a DataRange1d to new data and, by default, sends the new start
-    and end back to the server: one message (and an answer) per plot per update,
-    which the server never reads.
-    """
-    for rng in (fig.x_range, fig.y_range):
-        if isinstance(rng, DataRange1d):
-            rng.syncable = False
 
 
 def zero_line(figures, x0: float = 0.0, x1: float = 1.0) -> ColumnDataSource:
@@ -245,9 +321,10 @@ def span_zero_line(source: ColumnDataSource, t) -> None:
     set_changed(source, dict(x=[float(t[0]), float(t[-1])], y=[0.0, 0.0]))
 
 
-def empty_trace() -> ColumnDataSource:
-    """A line's data source, empty until the first result arrives."""
-    return ColumnDataSource(dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32)))
+def empty_trace(parts: FigureParts | None = None) -> ColumnDataSource:
+    """A line's data source, empty until the first result arrives (with ``parts``' selection policy if given)."""
+    data = dict(x=np.zeros(0, np.float32), y=np.zeros(0, np.float32))
+    return parts.source(data) if parts is not None else ColumnDataSource(data)
 
 
 def decimate_minmax(t: np.ndarray, y: np.ndarray, max_points: int = 700) -> tuple[np.ndarray, np.ndarray]:

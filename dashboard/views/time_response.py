@@ -9,8 +9,8 @@ from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, 
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, add_glyph, decimate_minmax, empty_trace, make_figure, outside_legend,
-                    set_changed, set_label, side_name, slot_color)
+from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, FigureParts, add_glyph, decimate_minmax, empty_trace, make_figure,
+                    outside_legend, set_changed, set_label, side_name, slot_color)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -66,6 +66,7 @@ class TimeResponseView(TabView):
     def __init__(self, **params):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)
+        parts = FigureParts()
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
 
         self.figures = []
@@ -74,11 +75,11 @@ class TimeResponseView(TabView):
         self.items: list[tuple[LegendItem, str, str]] = []
         for title, outputs in PLOTS:
             fig = make_figure(title, outputs[0], x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
-                              height=240 if len(outputs) == 1 else 300)
+                              height=240 if len(outputs) == 1 else 300, parts=parts)
             items = []
             for index, out in enumerate(outputs):
                 for slot in ("A", "B"):  # A/B pairs: one legend row per output
-                    src = empty_trace()
+                    src = empty_trace(parts)
                     self.sources[(slot, out)] = src
                     r = add_glyph(fig, Line, src, x="x", y="y", line_color=slot_color(slot, index, len(outputs)),
                                   line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
@@ -88,10 +89,10 @@ class TimeResponseView(TabView):
             self.legends.append(outside_legend(fig, items, ncols=2))
             self.figures.append(fig)
         road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
-                           height=240)
+                           height=240, parts=parts)
         items = []
         for i, colour in enumerate(ROAD_COLORS, start=1):
-            src = empty_trace()
+            src = empty_trace(parts)
             self.sources[("road", f"u{i}")] = src
             items.append(LegendItem(label=f"u{i}: axle {i}",
                                     renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
@@ -108,7 +109,7 @@ class TimeResponseView(TabView):
                 self.sources[key].js_on_change("data", fit)
         for fig in self.figures:  # y = 0 for the eye (the fitted ranges always include it)
             fig.add_layout(Span(location=0.0, dimension="width", line_color=ZERO_COLOR, line_width=0.8, level="underlay"))
-        self.strip = ContactStrip(self.x_range)
+        self.strip = ContactStrip(self.x_range, parts)
         self.figures.append(self.strip.figure)
         self.caption = Caption()
         self.state.param.watch(self.schedule, ["result", "quantity"])

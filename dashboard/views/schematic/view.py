@@ -143,7 +143,7 @@ class SchematicView(pn.viewable.Viewer):
 
     # -- figure --------------------------------------------------------------
     def _make_figure(self):
-        # fitted in the browser, never sent back (see style.unsynced_auto_ranges)
+        # fitted in the browser, never sent back: BokehJS would send each new start and end, which the server never reads
         x_range, y_range = DataRange1d(range_padding=0.02, syncable=False), DataRange1d(range_padding=0.02, syncable=False)
         fig = figure(name="side view", height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
                      x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
