@@ -25,8 +25,9 @@ Building and serializing a Bokeh document reads every property's default many ti
   ``DataRange1d``, a ``Title``), which is thrown away at once: ~80 of the ~1000 models made for a page.
 
 The defaults depend only on a class and a property, which never change once defined.
-:func:`install` therefore memoizes them: an immutable default is shared, and an empty list or
-dict default is still a new container for each model. It also reads the theme values directly,
+:func:`install` therefore memoizes them (a themed one by its theme value, as Panel's designs
+theme every axis and grid): an immutable default is shared, an empty list or dict default is
+still a new container for each model, and a data spec's field or value a new copy. It also reads the theme values directly,
 makes the serializer skip unset properties before reading them (a property without a default is
 still read, so that an unset one raises as before), keeps each model's ref, looks a known model
 up when a message meets it, walks the graph reading set values directly and skipping stable
@@ -42,6 +43,7 @@ from __future__ import annotations
 
 import functools
 from collections import deque
+from copy import copy
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, NamedTuple
 
@@ -58,7 +60,7 @@ from bokeh.core.serialization import Serializer
 from bokeh.model import Model
 from bokeh.model import model as bokeh_model_module, util as bokeh_model_util
 from bokeh.settings import settings as bokeh_settings
-from bokeh.util.dataclasses import entries, is_dataclass
+from bokeh.util.dataclasses import Unspecified, entries, is_dataclass
 
 __all__ = ["install", "installed", "is_installed", "uninstall"]
 
@@ -76,11 +78,16 @@ _ORIGINAL: dict[str, Any] = {
     **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
                                                                     "visit_value_and_its_immediate_references")},
 }
-_EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet)
+_EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet, list, dict, set)
+_SPECS = (Field, Value)
 
 
 class _Fresh(NamedTuple):
     kind: type
+
+
+class _Copied(NamedTuple):
+    value: Any
 
 
 def _is_immutable(value: Any) -> bool:
@@ -96,22 +103,35 @@ def _overridden_defaults(cls: type[HasProps]) -> dict[str, Any]:
 
 def _themed_default(self: Property, cls: type[HasProps], name: str, theme_overrides: dict[str, Any] | None,
                     *, no_eval: bool = False) -> Any:
-    if theme_overrides is not None and name in theme_overrides:  # a theme's value: Bokeh's own path
-        return _ORIGINAL["themed_default"](self, cls, name, theme_overrides, no_eval=no_eval)
     cache = self.__dict__.get("_fast_bokeh_defaults")
     if cache is None:
         cache = self.__dict__["_fast_bokeh_defaults"] = {}
-    key = (cls, name, no_eval)
+    if theme_overrides is not None and name in theme_overrides:
+        # a theme's value (Panel's designs theme every axis and grid): kept by the value itself
+        themed = theme_overrides[name]
+        if not _is_immutable(themed):
+            return _ORIGINAL["themed_default"](self, cls, name, theme_overrides, no_eval=no_eval)
+        key = (cls, name, no_eval, type(themed), themed)
+    else:
+        key = (cls, name, no_eval)
     try:
         value = cache[key]
     except KeyError:
         value = _ORIGINAL["themed_default"](self, cls, name, theme_overrides, no_eval=no_eval)
-        if _is_immutable(value):
+        kind = type(value)
+        if _is_immutable(value) or value is Undefined:
             cache[key] = value
-        elif type(value) in _EMPTY_CONTAINERS and not value:
-            cache[key] = _Fresh(type(value))  # a new empty container for every model, as Bokeh makes
+        elif kind in _EMPTY_CONTAINERS and not value:
+            cache[key] = _Fresh(kind)  # a new empty container for every model, as Bokeh makes
+        elif kind in _SPECS and all(_is_immutable(v) or v is Unspecified for v in vars(value).values()):
+            cache[key] = _Copied(value)  # a data spec's field or value: a copy for every model, as Bokeh makes
         return value
-    return value.kind() if type(value) is _Fresh else value
+    kind = type(value)
+    if kind is _Fresh:
+        return value.kind()
+    if kind is _Copied:
+        return copy(value.value)
+    return value
 
 
 def _has_unstable_default(self: PropertyDescriptor, obj: HasProps) -> bool:
@@ -147,10 +167,12 @@ def _makes_model_default(descriptor: PropertyDescriptor, cls: type[HasProps]) ->
 
 def _descriptor_set(self: PropertyDescriptor, obj: HasProps, value: Any, *, setter: Any = None) -> None:
     if obj._initialized or "_property_values" not in obj.__dict__ or self.name in obj._property_values \
-            or not _makes_model_default(self, type(obj)):
+            or obj.__dict__.get("__themed_values__") is not None:
         return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
-    # HasProps.__init__ setting a given value: Bokeh's __set__ without reading (making) the old default
-    self._set(obj, _NOT_READ, self.property.prepare_value(obj, self.name, value), setter=setter)
+    # HasProps.__init__ setting a given value: Bokeh's __set__ with the old value (the default) read
+    # straight from the memo, and a default model not made at all
+    old = _NOT_READ if _makes_model_default(self, type(obj)) else self.instance_default(obj)
+    self._set(obj, old, self.property.prepare_value(obj, self.name, value), setter=setter)
 
 
 @functools.cache

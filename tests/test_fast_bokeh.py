@@ -243,6 +243,22 @@ def test_theme_values_still_win_over_defaults():
             assert plot.width == Plot().width != 321  # back to the default
 
 
+def test_each_theme_value_is_its_own_and_a_data_spec_default_is_a_new_copy():
+    from bokeh.models import Line
+
+    with installed(True):
+        for size in ("31px", "12px", "31px"):  # the memo is keyed by the themed value
+            doc = Document()
+            doc.theme = Theme(json={"attrs": {"Title": {"text_font_size": size}}})
+            title = Title(text="t")
+            doc.add_root(title)
+            assert title.text_font_size == size
+        first, second = Line(), Line()
+        assert first.x == second.x and first.x is not second.x  # Bokeh's own copy per model: a Field is mutable
+        first.x.field = "changed"
+        assert second.x.field == "x" and Line().x.field == "x"
+
+
 def test_an_unset_required_property_still_refuses_to_serialize():
     for enabled in (False, True):
         with installed(enabled):
