@@ -20,6 +20,8 @@ Building and serializing a Bokeh document reads every property's default many ti
 - A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
   adding a root) reads every reference property through its descriptor, defaults included, and
   runs an import statement and rebuilds the class's reference properties for every value.
+- ``HasProps.__init__`` looks every property of the class up, for every new model, to find the
+  few whose default it makes at once (a mutable or model default).
 - A property given to a new model (``Plot(x_range=...)``) is set after its old value is read, to
   compare and to notify; for a model-valued property that read makes the default model (a
   ``DataRange1d``, a ``Title``), which is thrown away at once: ~80 of the ~1000 models made for a page.
@@ -27,14 +29,16 @@ Building and serializing a Bokeh document reads every property's default many ti
 The defaults depend only on a class and a property, which never change once defined.
 :func:`install` therefore memoizes them (a themed one by its theme value, as Panel's designs
 theme every axis and grid): an immutable default is shared, an empty list or dict default is
-still a new container for each model, and a data spec's field or value a new copy. It also reads the theme values directly,
-makes the serializer skip unset properties before reading them (a property without a default is
-still read, so that an unset one raises as before), keeps each model's ref, looks a known model
-up when a message meets it, walks the graph reading set values directly and skipping stable
-defaults that hold no model, keeps each data spec's value type without strings, and fixes the
-two settings at their current values, and sets a model-valued property given to a new model
-without making its default first (nothing can observe the old value of a model under
-construction: it has no document and no callbacks yet). The documents and messages are the same:
+still a new container for each model, and a data spec's field or value a new copy. It also
+reads the theme values directly, makes the serializer skip unset properties before reading
+them (a property without a default is still read, so that an unset one raises as before),
+keeps each model's ref, looks a known model up when a message meets it, walks the graph
+reading set values directly and skipping stable defaults that hold no model, keeps each data
+spec's value type without strings, fixes the two settings at their current values, lists each
+class's properties with a default made at once, and sets a property given to a new model
+against its memoized default, or, for a model-valued one, without making its default at all
+(nothing can observe the old value of a model under construction: it has no document and no
+callbacks yet). The documents and messages are the same:
 ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
 without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
@@ -53,7 +57,7 @@ from bokeh.core.property.dataspec import DataSpec
 from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
 from bokeh.core.property.nothing import Nothing
 from bokeh.core.property.primitive import String
-from bokeh.core.property.singletons import Undefined
+from bokeh.core.property.singletons import Intrinsic, Undefined
 from bokeh.core.property.vectorization import Field, Value
 from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
 from bokeh.core.serialization import Serializer
@@ -70,6 +74,7 @@ _ORIGINAL: dict[str, Any] = {
     "themed_default": Property.themed_default,
     "has_unstable_default": PropertyDescriptor.has_unstable_default,
     "descriptor_set": PropertyDescriptor.__set__,
+    "hasprops_init": HasProps.__init__,
     "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
     "ref": Model.__dict__["ref"],
@@ -173,6 +178,32 @@ def _descriptor_set(self: PropertyDescriptor, obj: HasProps, value: Any, *, sett
     # straight from the memo, and a default model not made at all
     old = _NOT_READ if _makes_model_default(self, type(obj)) else self.instance_default(obj)
     self._set(obj, old, self.property.prepare_value(obj, self.name, value), setter=setter)
+
+
+_UNSTABLE_DEFAULTS: dict[type[HasProps], tuple[tuple[str, PropertyDescriptor], ...]] = {}
+
+
+def _hasprops_init(self: HasProps, **properties: Any) -> None:
+    # Bokeh's HasProps.__init__, with the properties whose default it makes at once (the unstable ones)
+    # listed once per class instead of looked up among all of them for every model
+    super(HasProps, self).__init__()
+    self._property_values = {}
+    self._unstable_default_values = {}
+    self._unstable_themed_values = {}
+    for name, value in properties.items():
+        if value is Undefined or value is Intrinsic:
+            continue
+        setattr(self, name, value)
+    cls = type(self)
+    unstable = _UNSTABLE_DEFAULTS.get(cls)
+    if unstable is None:
+        unstable = _UNSTABLE_DEFAULTS[cls] = tuple(
+            (name, descriptor) for name in cls.properties(_with_props=True)
+            if (descriptor := cls.lookup(name)).has_unstable_default(self))
+    for name, descriptor in unstable:
+        if name not in properties:
+            descriptor._get(self)  # this fills in `_unstable_*_values`
+    self._initialized = True
 
 
 @functools.cache
@@ -410,6 +441,7 @@ def install() -> None:
     Property.themed_default = _themed_default
     PropertyDescriptor.has_unstable_default = _has_unstable_default
     PropertyDescriptor.__set__ = _descriptor_set
+    HasProps.__init__ = _hasprops_init
     HasProps.query_properties_with_values = _query_properties_with_values
     HasProps.themed_values = _themed_values
     Model.ref = property(_ref)
@@ -427,6 +459,7 @@ def uninstall() -> None:
     Property.themed_default = _ORIGINAL["themed_default"]
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
     PropertyDescriptor.__set__ = _ORIGINAL["descriptor_set"]
+    HasProps.__init__ = _ORIGINAL["hasprops_init"]
     HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
     Model.ref = _ORIGINAL["ref"]
@@ -441,6 +474,7 @@ def uninstall() -> None:
     _reference_properties.cache_clear()
     _MODEL_FREE.clear()
     _MODEL_DEFAULTS.clear()
+    _UNSTABLE_DEFAULTS.clear()
     while _FROZEN:
         getattr(bokeh_settings, _FROZEN.pop()).unset_value()
 

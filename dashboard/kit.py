@@ -122,9 +122,13 @@ def tooltip(text: str) -> Tooltip:
     """A help tooltip as Panel makes a widget's description: Markdown, and not synced back.
 
     BokehJS sets a shown tooltip's ``target`` to a DOM element; a synced
-    tooltip would send that element to the server and fail the page.
+    tooltip would send that element to the server and fail the page.  A text
+    without Markdown is the tooltip's content itself, not an HTML model (one
+    model fewer to build and send for each of the sidebar's ~25 tooltips).
     """
-    return Tooltip(content=DomHTML(html=_tooltip_html(text)), position="right", syncable=False,
+    rendered = _tooltip_html(text)
+    content = text if rendered.strip() == f"<p>{html.escape(text)}</p>" else DomHTML(html=rendered)
+    return Tooltip(content=content, position="right", syncable=False,
                    stylesheets=[":host { white-space: initial; max-width: 300px; }"])
 
 

@@ -347,5 +347,6 @@ def test_uninstall_restores_bokehs_functions():
     assert HasProps.__dict__["_overridden_defaults"] is fast_bokeh._ORIGINAL["overridden_defaults"]
     assert Model.__dict__["ref"] is fast_bokeh._ORIGINAL["ref"]
     assert PropertyDescriptor.__set__ is fast_bokeh._ORIGINAL["descriptor_set"]
+    assert HasProps.__init__ is fast_bokeh._ORIGINAL["hasprops_init"]
     if before:
         fast_bokeh.install()

@@ -62,6 +62,17 @@ def test_every_sidebar_tooltip_stays_in_the_browser():
     assert [t for t in tooltips if t.syncable] == []
 
 
+def test_a_tooltip_is_its_text_unless_it_has_markdown():
+    from bokeh.models.dom import HTML as DomHTML
+
+    from dashboard.kit import tooltip
+
+    plain = tooltip("k_Ls: leaf stiffness, must be > 0 [N/m]")
+    assert plain.content == "k_Ls: leaf stiffness, must be > 0 [N/m]"  # shown as text: nothing to escape or render
+    marked = tooltip("the **coupled** tandem")
+    assert isinstance(marked.content, DomHTML) and "<strong>coupled</strong>" in marked.content.html
+
+
 def test_reading_the_looks_leaves_nothing_in_panels_state(monkeypatch):
     """The scratch page Panel renders the samples into is forgotten, and its document freed."""
     import bokeh.document
