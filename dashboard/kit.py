@@ -24,7 +24,7 @@ from contextlib import contextmanager
 from typing import Callable
 
 import panel as pn
-from bokeh.models import ImportedStyleSheet, Row, Slider, Spinner, Tooltip
+from bokeh.models import Div, GridBox, ImportedStyleSheet, Row, Slider, Spinner, Tooltip
 from bokeh.models.dom import HTML as DomHTML
 from panel.io.resources import patch_stylesheet
 from panel.io.state import set_curdoc, state as pn_state
@@ -50,6 +50,8 @@ def _samples() -> dict[str, pn.viewable.Viewable]:
         "row": pn.Row(sizing_mode="stretch_width"),
         "tooltip_icon": pn.widgets.TooltipIcon(value="x"),
         "card": pn.Card(title="x", sizing_mode="stretch_width"),
+        "gridbox": pn.GridBox(ncols=2, sizing_mode="stretch_width"),
+        "bokeh_pane": pn.pane.Bokeh(Div(), sizing_mode="stretch_width"),
     }
 
 
@@ -222,6 +224,22 @@ class Kit:
         icon = TooltipIcon(**self._props("tooltip_icon", dict(description=tooltip(text),
                                                                width=20, min_width=20, margin=(30, 0, 0, 0), align="center")))
         return Row(**self._props("row", dict(children=[widget, icon])))
+
+    def grid(self, children: list, ncols: int, **props) -> GridBox:
+        """Bokeh models (figures) in ``ncols`` equal columns, drawn as Panel's GridBox of Bokeh panes draws them.
+
+        One pane for the grid instead of one per figure: a Panel pane costs ~0.8 ms
+        of every new session to make, and the time tab has nine figures.
+        """
+        pane_sheets = self._props("bokeh_pane", {})["stylesheets"]
+        for child in children:  # what Panel's Bokeh pane gives the model it shows
+            child.stylesheets = [*pane_sheets, *child.stylesheets]
+        cells = [(child, index // ncols, index % ncols, 1, 1) for index, child in enumerate(children)]
+        # as Panel's GridBox: a dimension in which every child stretches is shared equally
+        equal = [f"equal-{dim}" for dim in ("width", "height")
+                 if all((child.sizing_mode or "").endswith(("_both", f"_{dim}")) for child in children)]
+        look = self._props("gridbox", dict(children=cells, **props))
+        return GridBox(**{**look, "css_classes": equal})
 
     def card(self, title: str, children: list, collapsed: bool = False) -> Card:
         title_html = HTML(**self._props("card_title", dict(text=html.escape(f"<h3>{html.escape(title)}</h3>"))))

@@ -48,6 +48,25 @@ def test_a_kit_card_is_drawn_as_panels_card():
     assert ours.children[0].children[0].text == theirs.children[0].children[0].text  # the escaped <h3> title
 
 
+def test_a_kit_grid_in_one_pane_is_drawn_as_panels_grid_of_panes():
+    from bokeh.plotting import figure
+
+    def figures():
+        return [figure(height=240, sizing_mode="stretch_width"), figure(height=300, sizing_mode="stretch_width"),
+                figure(height=240, sizing_mode="stretch_width")]
+
+    theirs = _panel_model(pn.GridBox(*[pn.pane.Bokeh(f) for f in figures()], ncols=2, sizing_mode="stretch_width"))
+    grid = Kit().grid(figures(), ncols=2, sizing_mode="stretch_width")
+    ours = _panel_model(pn.pane.Bokeh(grid, sizing_mode="stretch_width", stylesheets=list(pn.GridBox._stylesheets)))
+    assert ours is grid and type(ours) is type(theirs)
+    assert sorted(map(str, _sheets(ours))) == sorted(map(str, _sheets(theirs)))  # the same sheets (gridbox.css after the theme's)
+    for prop in ("css_classes", "margin", "sizing_mode", "align", "min_width", "rows", "cols"):
+        assert getattr(ours, prop) == getattr(theirs, prop), prop
+    assert [cell[1:] for cell in ours.children] == [cell[1:] for cell in theirs.children]
+    for (a, *_), (b, *_) in zip(ours.children, theirs.children):
+        assert _sheets(a) == _sheets(b)
+
+
 def test_every_sidebar_tooltip_stays_in_the_browser():
     """BokehJS gives a shown input's description a DOM element as its target: a synced one would send it and break the page."""
     from dashboard.controls import Controls

@@ -6,6 +6,7 @@ import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, Span
 
+from ..kit import Kit
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
@@ -150,4 +151,7 @@ class TimeResponseView(TabView):
             )
 
     def __panel__(self):
-        return pn.Column(self.caption, pn.GridBox(*self.figures, ncols=2, sizing_mode="stretch_width"), sizing_mode="stretch_width")
+        grid = Kit().grid(self.figures, ncols=2, sizing_mode="stretch_width")
+        # the pane gives its model its own sheets: Panel's GridBox sheet goes in as the pane's
+        pane = pn.pane.Bokeh(grid, sizing_mode="stretch_width", stylesheets=list(pn.GridBox._stylesheets))
+        return pn.Column(self.caption, pane, sizing_mode="stretch_width")
