@@ -174,9 +174,14 @@ def _descriptor_set(self: PropertyDescriptor, obj: HasProps, value: Any, *, sett
     if obj._initialized or "_property_values" not in obj.__dict__ or self.name in obj._property_values \
             or obj.__dict__.get("__themed_values__") is not None:
         return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
-    # HasProps.__init__ setting a given value: Bokeh's __set__ with the old value (the default) read
-    # straight from the memo, and a default model not made at all
-    old = _NOT_READ if _makes_model_default(self, type(obj)) else self.instance_default(obj)
+    # HasProps.__init__ setting a given value: Bokeh's __set__ with a default model not made at all, and
+    # a stable default read straight from the memo (an unstable one Bokeh keeps when the value equals it)
+    if _makes_model_default(self, type(obj)):
+        old = _NOT_READ
+    elif self.has_unstable_default(obj):
+        return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
+    else:
+        old = self.instance_default(obj)
     self._set(obj, old, self.property.prepare_value(obj, self.name, value), setter=setter)
 
 

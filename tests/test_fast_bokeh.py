@@ -309,6 +309,19 @@ def test_a_model_given_to_a_new_model_is_set_without_making_the_default():
     assert sorted(set(own)) == sorted(set(memo))
 
 
+def test_a_value_given_equal_to_its_default_is_sent_as_bokeh_sends_it():
+    from bokeh.models import Slider
+
+    def build():
+        return [Div(tags=[], text=""), Div(css_classes=["x"]), Slider(start=0, end=1, value=0.5, title="")]
+
+    with installed(False):
+        own = [_sent(model) for model in build()]
+    with installed(True):
+        memo = [_sent(model) for model in build()]
+    assert memo == own
+
+
 def test_a_change_after_construction_still_reports_the_old_value():
     from bokeh.models import Range1d
 

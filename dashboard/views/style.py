@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import base64
 import html
+from typing import NamedTuple
 
 import numpy as np
 import panel as pn
@@ -164,9 +165,9 @@ PNG_ICON = "data:image/svg+xml;base64," + base64.b64encode(_ICON_SVG.encode()).d
 PNG_DESCRIPTION = "Save PNG (2×)"
 
 
-def _png_action(scale: int) -> CustomAction:
+def _png_action(fig, scale: int) -> CustomAction:
     return CustomAction(icon=PNG_ICON, description=PNG_DESCRIPTION, name="png2x",
-                        callback=CustomJS(args=dict(scale=scale), code=_PNG_JS, module=False))
+                        callback=CustomJS(args=dict(figure=fig, scale=scale), code=_PNG_JS, module=False))
 
 
 def add_png_export(fig, scale: int = PNG_SCALE) -> CustomAction:
@@ -178,17 +179,25 @@ def add_png_export(fig, scale: int = PNG_SCALE) -> CustomAction:
     for tool in fig.tools:
         if isinstance(tool, CustomAction) and tool.description == PNG_DESCRIPTION:
             return tool
-    action = _png_action(scale)
-    action.callback.args = dict(figure=fig, scale=scale)
+    action = _png_action(fig, scale)
     fig.add_tools(action)
     return action
 
 
-#: Per axis kind: (scale, axis, ticker, tick formatter) classes and the ticker's minor ticks, as bokeh.plotting picks them.
+class _AxisKind(NamedTuple):
+    """The models bokeh.plotting picks for an axis kind, and its ticker's settings."""
+
+    scale: type
+    axis: type
+    ticker: type
+    formatter: type
+    ticker_props: dict
+
+
 _AXES = {
-    "linear": (LinearScale, LinearAxis, BasicTicker, BasicTickFormatter, {}),
-    "log": (LogScale, LogAxis, LogTicker, LogTickFormatter, {"num_minor_ticks": 10}),
-    "categorical": (CategoricalScale, CategoricalAxis, CategoricalTicker, CategoricalTickFormatter, {}),
+    "linear": _AxisKind(LinearScale, LinearAxis, BasicTicker, BasicTickFormatter, {}),
+    "log": _AxisKind(LogScale, LogAxis, LogTicker, LogTickFormatter, {"num_minor_ticks": 10}),
+    "categorical": _AxisKind(CategoricalScale, CategoricalAxis, CategoricalTicker, CategoricalTickFormatter, {}),
 }
 
 
@@ -196,12 +205,12 @@ class FigureParts:
     """The stateless models that the figures of one view share.
 
     A ``bokeh.plotting.figure`` makes its own scales, tickers, tick formatters and label
-    policies, and each line its own row filter and selection policy: ~20 of a time plot's
-    ~50 models, none of which holds state (BokehJS copies a scale for each plot, and a
-    ticker or formatter computes from its arguments).  Each costs server CPU to make, walk
-    and send in every new session, and the browser as much to build.  Shared, a time plot
-    is ~30 models.  A view's figures always live in one document; never share parts
-    between views (Bokeh refuses a model in two documents).
+    policies, and each line its own row filter and selection policy: 16 of a one-output
+    time plot's 47 models, none of which holds state (BokehJS copies a scale for each plot,
+    and a ticker or formatter computes from its arguments).  Each costs server CPU to make,
+    walk and send in every new session, and the browser as much to build.  A view's
+    figures always live in one document; never share parts between views (Bokeh refuses a
+    model in two documents).
     """
 
     def __init__(self) -> None:
@@ -211,21 +220,23 @@ class FigureParts:
         self.selection_policy = UnionRenderers()
         self.box_handles = DEFAULT_BOX_ANNOTATION_HANDLES()
 
-    def _one(self, kind: str, role: int):
+    def _shared(self, kind: str, role: str):
+        """The view's one model of ``role`` ("scale", "ticker", "formatter") for axes of ``kind``."""
         key = (kind, role)
         if key not in self._made:
-            cls, extra = _AXES[kind][role], _AXES[kind][4] if role == 2 else {}
-            self._made[key] = cls(**extra)
+            spec = _AXES[kind]
+            self._made[key] = getattr(spec, role)(**(spec.ticker_props if role == "ticker" else {}))
         return self._made[key]
 
     def scale(self, kind: str):
-        return self._one(kind, 0)
+        return self._shared(kind, "scale")
 
     def axis(self, kind: str, label: str, **props):
         """A new axis of ``kind`` ("linear", "log", "categorical") with the shared ticker, formatter and label policy."""
         if label:
             props["axis_label"] = label
-        return _AXES[kind][1](ticker=self._one(kind, 2), formatter=self._one(kind, 3), major_label_policy=self.labels, **props)
+        return _AXES[kind].axis(ticker=self._shared(kind, "ticker"), formatter=self._shared(kind, "formatter"),
+                                major_label_policy=self.labels, **props)
 
     def source(self, data: dict) -> ColumnDataSource:
         """A new data source with the shared selection policy."""
@@ -271,7 +282,7 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
     wheel = WheelZoomTool(dimensions="width")
     # the PNG action right after the gestures (before reset), and no logo: on short plots the
     # toolbar overflows into its "⋯" menu from the end
-    png = _png_action(scale=PNG_SCALE)
+    png = _png_action(None, PNG_SCALE)  # its figure is set once the figure exists
     tools = [PanTool(), wheel, parts.box_zoom(), png, ResetTool(),
              HoverTool(tooltips=tooltips, mode="mouse")]
     fig = figure.__new__(figure)  # bokeh.plotting's figure (its glyph methods), built as the Plot it is
@@ -279,7 +290,7 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
                   x_range=x_range, y_range=y_range, x_scale=parts.scale(x_kind), y_scale=parts.scale(y_kind),
                   below=[x_axis], left=[y_axis], center=[Grid(dimension=0, axis=x_axis), Grid(dimension=1, axis=y_axis)],
                   toolbar=Toolbar(tools=tools, active_scroll=wheel, logo=None), toolbar_location="right", **kwargs)
-    png.callback.args = dict(figure=fig, scale=PNG_SCALE)
+    png.callback.args = {**png.callback.args, "figure": fig}
     fig._figure_parts = parts
     return fig
 
