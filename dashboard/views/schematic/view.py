@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import Button, Circle, ColumnDataSource, CustomJS, DataRange1d, Label, MultiLine, Patches, Scatter, Slider
+from bokeh.models import Button, Circle, CustomJS, DataRange1d, Label, MultiLine, Patches, Scatter, Slider
 from bokeh.plotting import figure
 
 from model.system import same_content
@@ -24,7 +24,7 @@ from model.variants import VARIANTS
 
 from ...after_change import AfterChange
 from ...state import SessionState
-from ..style import add_glyph, add_png_export, set_changed
+from ..style import FigureParts, add_glyph, add_png_export, set_changed
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
                      result_drawing, schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
@@ -79,17 +79,18 @@ class SchematicView(pn.viewable.Viewer):
         self._capacity = dict(glyph_capacity())
         self._pushes = 0
 
-        self.sources = {group: ColumnDataSource(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
-        self.frames_source = ColumnDataSource({"f": np.zeros(0, np.float32)})  # the frames' sent columns, row-major
-        self.road_source = ColumnDataSource({"h": np.zeros(0, np.float32)})  # the road profile (its own length)
+        parts = self._parts = FigureParts()  # the sources share their selection policy, the renderers their row filter
+        self.sources = {group: parts.source(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
+        self.frames_source = parts.source({"f": np.zeros(0, np.float32)})  # the frames' sent columns, row-major
+        self.road_source = parts.source({"h": np.zeros(0, np.float32)})  # the road profile (its own length)
         # the drawing's road sample positions, and the axle each lies under (-1: none; there the road is u_i)
-        self.road_s_source = ColumnDataSource({"s": np.zeros(0, np.float32), "axle": np.zeros(0, np.int32)})
-        self.flags_source = ColumnDataSource({"g": np.zeros(0, np.float32)})  # its own source: another length
-        self.geometry_source = ColumnDataSource({"y0": np.zeros(0, np.float32)})
-        self.jacobian_source = ColumnDataSource(_sparse(np.zeros((0, 0))))
-        self.meta_source = ColumnDataSource({"ncol": [0], "nsent": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
-                                             "dt": [1.0 / FPS], "mode": [0], "x0": [0.0], "dx": [1.0], "v": [0.0], **_LOOKS})
-        self.box_source = ColumnDataSource({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
+        self.road_s_source = parts.source({"s": np.zeros(0, np.float32), "axle": np.zeros(0, np.int32)})
+        self.flags_source = parts.source({"g": np.zeros(0, np.float32)})  # its own source: another length
+        self.geometry_source = parts.source({"y0": np.zeros(0, np.float32)})
+        self.jacobian_source = parts.source(_sparse(np.zeros((0, 0))))
+        self.meta_source = parts.source({"ncol": [0], "nsent": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
+                                         "dt": [1.0 / FPS], "mode": [0], "x0": [0.0], "dx": [1.0], "v": [0.0], **_LOOKS})
+        self.box_source = parts.source({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
         self.time_label = Label(x=10, y=10, x_units="screen", y_units="screen", text="no result",
                                 text_font_size="12pt", text_color="#333333")
         self.figure = self._make_figure()
@@ -154,18 +155,18 @@ class SchematicView(pn.viewable.Viewer):
         add_png_export(fig)
         fig.grid.grid_line_alpha = 0.25
         # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
-        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0)
+        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0, view=self._parts.view())
         x_range.renderers = [box]
         y_range.renderers = [box]
         self.renderers = {}
         for group, kind, style in GROUPS:
             src = self.sources[group]
             if kind == "patches":
-                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", **style)
+                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", view=self._parts.view(), **style)
             elif kind == "multi_line":
-                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", **style)
+                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", view=self._parts.view(), **style)
             else:
-                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", **style)
+                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", view=self._parts.view(), **style)
         fig.add_layout(self.time_label)
         return fig
 
