@@ -26,16 +26,20 @@ PLOTS = (
 _UNITS = {"": ("m", "rad"), "v_": ("m/s", "rad/s"), "a_": ("m/s²", "rad/s²")}
 
 
-#: Fits a plot's y range to its lines (``sources``) and y = 0 in the browser, as :func:`fit_y_range` does.
+#: Fits the y range of the plot whose line ``cb_obj`` changed to that plot's lines and y = 0, as
+#: :func:`fit_y_range` does; ``groups`` holds each plot's [y range, [sources]] (one callback for all plots).
 FIT_Y_JS = """
-let lo = 0, hi = 0;
-for (const source of sources) {
-  const y = source.data.y;
-  for (let i = 0; i < y.length; i++) { const v = y[i]; if (v < lo) lo = v; if (v > hi) hi = v; }
+for (const [y_range, sources] of groups) {
+  if (!sources.includes(cb_obj)) continue;
+  let lo = 0, hi = 0;
+  for (const source of sources) {
+    const y = source.data.y;
+    for (let i = 0; i < y.length; i++) { const v = y[i]; if (v < lo) lo = v; if (v > hi) hi = v; }
+  }
+  const span = hi - lo, pad = span > 0 ? padding * span : 1.0;
+  const start = lo - pad, end = hi + pad;
+  if (y_range.start !== start || y_range.end !== end) y_range.setv({start: start, end: end, reset_start: start, reset_end: end});
 }
-const span = hi - lo, pad = span > 0 ? padding * span : 1.0;
-const start = lo - pad, end = hi + pad;
-if (y_range.start !== start || y_range.end !== end) y_range.setv({start: start, end: end, reset_start: start, reset_end: end});
 """
 
 
@@ -103,9 +107,12 @@ class TimeResponseView(TabView):
         self._figure_sources = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
         self._figure_sources.append([("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)])
         self._fitted = False
+        groups = []
         for fig, keys in zip(self.figures, self._figure_sources):
             fig.y_range.syncable = False  # fitted in the browser: nothing to send back
-            fit = CustomJS(args=dict(y_range=fig.y_range, sources=[self.sources[key] for key in keys], padding=0.05), code=FIT_Y_JS)
+            groups.append([fig.y_range, [self.sources[key] for key in keys]])
+        fit = CustomJS(args=dict(groups=groups, padding=0.05), code=FIT_Y_JS)
+        for keys in self._figure_sources:
             for key in keys:
                 self.sources[key].js_on_change("data", fit)
         for fig in self.figures:  # y = 0 for the eye (the fitted ranges always include it)
