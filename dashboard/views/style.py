@@ -291,8 +291,13 @@ def make_figure(title: str, y_label: str, x_label: str = "t [s]", x_range=None, 
                   below=[x_axis], left=[y_axis], center=[Grid(dimension=0, axis=x_axis), Grid(dimension=1, axis=y_axis)],
                   toolbar=Toolbar(tools=tools, active_scroll=wheel, logo=None), toolbar_location="right", **kwargs)
     png.callback.args = {**png.callback.args, "figure": fig}
-    fig._figure_parts = parts
+    share_parts(fig, parts)
     return fig
+
+
+def share_parts(fig, parts: FigureParts) -> None:
+    """Give the renderers that :func:`add_glyph` adds to ``fig`` the row filter of ``parts`` (make_figure does this)."""
+    fig._figure_parts = parts
 
 
 def add_glyph(fig, glyph_class, source, *, name: str | None = None, view=None, **kwargs):

@@ -24,7 +24,7 @@ from model.variants import VARIANTS
 
 from ...after_change import AfterChange
 from ...state import SessionState
-from ..style import FigureParts, add_glyph, add_png_export, set_changed
+from ..style import FigureParts, add_glyph, add_png_export, set_changed, share_parts
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
                      result_drawing, schematic_frames)
 from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
@@ -155,18 +155,19 @@ class SchematicView(pn.viewable.Viewer):
         add_png_export(fig)
         fig.grid.grid_line_alpha = 0.25
         # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
-        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0, view=self._parts.view())
+        share_parts(fig, self._parts)
+        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0)
         x_range.renderers = [box]
         y_range.renderers = [box]
         self.renderers = {}
         for group, kind, style in GROUPS:
             src = self.sources[group]
             if kind == "patches":
-                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", view=self._parts.view(), **style)
+                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", **style)
             elif kind == "multi_line":
-                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", view=self._parts.view(), **style)
+                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", **style)
             else:
-                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", view=self._parts.view(), **style)
+                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", **style)
         fig.add_layout(self.time_label)
         return fig
 
