@@ -6,6 +6,7 @@ import panel as pn
 import param
 
 from ..state import SessionState
+from .style import FigureParts
 
 
 class TabView(pn.viewable.Viewer):
@@ -17,6 +18,8 @@ class TabView(pn.viewable.Viewer):
     def __init__(self, **params):
         super().__init__(**params)
         self._stale = True
+        #: the stateless models the view's figures share (make_figure(..., parts=self.parts))
+        self.parts = FigureParts()
 
     def _update(self, *_) -> None:  # pragma: no cover - every view implements it
         raise NotImplementedError

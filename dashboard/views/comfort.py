@@ -14,7 +14,7 @@ from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
 from ..controls import checked_input
 from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS, sweep_record
 from .base import TabView
-from .style import (DASH, SLOT_COLORS, WIDTH, FigureParts, decimate_minmax, empty_trace, make_figure, outside_legend, set_label,
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_label,
                     side_name, slot_color, span_zero_line, zero_line)
 
 BAND_COLORS = ("#e8f5e9", "#f1f8e9", "#fffde7", "#fff3e0", "#fbe9e7", "#ffebee")
@@ -74,13 +74,12 @@ class ComfortView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._parts = FigureParts()  # the stateless models its figures share
         self.metrics = pn.pane.HTML("", sizing_mode="stretch_width")
         self.x_range = Range1d(0, self.state.duration)
         self.weighted = make_figure("Seat acceleration, Wk-weighted (ISO 2631-1)", "a_w(t) [m/s²]", x_range=self.x_range, height=230,
-                                    parts=self._parts)
+                                    parts=self.parts)
         self.tires = make_figure("Total tire force = static + dynamic (lift-off at F ≤ 0)", "F [kN]", x_range=self.x_range, height=260,
-                                 parts=self._parts)
+                                 parts=self.parts)
         self.tires.add_layout(Span(location=0, dimension="width", line_color="black", line_width=2, line_dash="dotted"))
         self.tires.add_layout(Label(x=5, y=0, x_units="screen", text="lift-off", text_font_size="9pt", y_offset=3))
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
@@ -102,15 +101,16 @@ class ComfortView(TabView):
         self.t_legend = outside_legend(self.tires, order)
 
         self.sweep_aw = make_figure("Speed sweep: seat a_w (bands: ISO 2631-1 comfort classes)", "a_w [m/s²]", x_label="v [m/s]",
-                                    height=300, y_range=Range1d(0, 2.0), parts=self._parts)
+                                    height=300, y_range=Range1d(0, 2.0), parts=self.parts)
         for band, colour in zip(COMFORT_BANDS, BAND_COLORS):
             top = band.upper if np.isfinite(band.upper) else 100.0
-            self.sweep_aw.add_layout(BoxAnnotation(bottom=band.lower, top=top, fill_color=colour, fill_alpha=0.9, level="underlay"))
+            self.sweep_aw.add_layout(BoxAnnotation(bottom=band.lower, top=top, fill_color=colour, fill_alpha=0.9, level="underlay",
+                                                  handles=self.parts.box_handles))
             self.sweep_aw.add_layout(Label(x=4, y=band.lower, x_units="screen", text=band.label, text_font_size="8pt", text_color="#555"))
         self.threshold_span = Span(location=self.state.comfort_threshold, dimension="width", line_color="black", line_dash="dashed")
         self.sweep_aw.add_layout(self.threshold_span)
         self.sweep_dlc = make_figure("Speed sweep: worst dynamic load coefficient", "DLC", x_label="v [m/s]",
-                                     height=260, x_range=self.sweep_aw.x_range, parts=self._parts)
+                                     height=260, x_range=self.sweep_aw.x_range, parts=self.parts)
         self.sweep_dlc.add_layout(Span(location=1 / 3, dimension="width", line_color="black", line_dash="dotted"))
         self.sweep_dlc.add_layout(Label(x=4, y=1 / 3, x_units="screen", text="DLC = 1/3: 3σ reaches lift-off", text_font_size="8pt"))
         self.sweep_sources = {}

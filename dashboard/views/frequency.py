@@ -13,7 +13,7 @@ from bokeh.models import Range1d, ColumnDataSource, LegendItem
 
 from .base import TabView
 from ..state import FREQUENCIES_HZ, FREQUENCY_OUTPUTS
-from .style import DASH, SLOT_COLORS, WIDTH, FigureParts, make_figure, outside_legend, set_label, side_name, slot_color
+from .style import DASH, SLOT_COLORS, WIDTH, make_figure, outside_legend, set_label, side_name, slot_color
 
 OUTPUT_LABELS = {
     "a_z_s": "seat acceleration a_z_s [m/s² per m]",
@@ -58,13 +58,12 @@ class FrequencyView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._parts = FigureParts()  # the stateless models its figures share
         assert set(OUTPUT_LABELS) == set(FREQUENCY_OUTPUTS)
         # a fixed frequency axis (the grid's): a log DataRange1d of a hidden plot has nothing to range over
         self.magnitude = make_figure("Magnitude", "|H| [dB]", x_label="f [Hz]", x_axis_type="log", height=300,
-                                     x_range=Range1d(float(FREQUENCIES_HZ[0]), float(FREQUENCIES_HZ[-1])), parts=self._parts)
+                                     x_range=Range1d(float(FREQUENCIES_HZ[0]), float(FREQUENCIES_HZ[-1])), parts=self.parts)
         self.phase = make_figure("Phase", "phase [deg]", x_label="f [Hz]", x_axis_type="log", x_range=self.magnitude.x_range, height=240,
-                                 parts=self._parts)
+                                 parts=self.parts)
         #: (slot, line index) -> source; ``sources[slot]`` is line 0, the chosen output (or the group's first)
         self.lines: dict[tuple[str, int], ColumnDataSource] = {}
         self.renderers: dict[tuple[str, int], list] = {}

@@ -20,7 +20,7 @@ from model.linearization import friction_dampers
 
 from ..state import RMS_OUTPUTS
 from .base import TabView
-from .style import DASH, SLOT_COLORS, Caption, FigureParts, make_figure, outside_legend, set_label, side_name, slot_color
+from .style import DASH, SLOT_COLORS, Caption, make_figure, outside_legend, set_label, side_name, slot_color
 
 #: Most points per hysteresis curve (x-y loops cannot be min/max decimated in time).
 MAX_POINTS = 2500
@@ -76,11 +76,10 @@ class HysteresisView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._parts = FigureParts()  # the stateless models its figures share
         self.leaf = make_figure("Rear leaf springs: force vs extension", "F [N] (total k·δ + c·δ̇ + G)",
-                                x_label="extension δ [mm] (+ = rebound)", height=380, parts=self._parts)
+                                x_label="extension δ [mm] (+ = rebound)", height=380, parts=self.parts)
         self.pivot = make_figure("Beam pivot: torque vs rotation on its pin", "T [N·m]",
-                                 x_label="relative rotation [mrad]", height=380, parts=self._parts)
+                                 x_label="relative rotation [mrad]", height=380, parts=self.parts)
         for fig in (self.leaf, self.pivot):  # the origin: data for the ranges when a side has no beam (8dof)
             fig.scatter([0.0], [0.0], marker="cross", size=8, color="#9e9e9e", name="origin")
         self.sources: dict[str, ColumnDataSource] = {}

@@ -10,7 +10,7 @@ from ..kit import Kit
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, FigureParts, add_glyph, decimate_minmax, empty_trace, make_figure,
+from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, add_glyph, decimate_minmax, empty_trace, make_figure,
                     outside_legend, set_changed, set_label, side_name, slot_color)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
@@ -71,7 +71,7 @@ class TimeResponseView(TabView):
     def __init__(self, **params):
         super().__init__(**params)
         self.x_range = Range1d(0, self.state.duration)
-        parts = FigureParts()
+        parts = self.parts
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
 
         self.figures = []

@@ -6,7 +6,7 @@ import panel as pn
 from bokeh.models import ColumnDataSource, LegendItem, Range1d
 
 from .base import TabView
-from .style import (DASH, SLOT_COLORS, WIDTH, FigureParts, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed,
+from .style import (DASH, SLOT_COLORS, WIDTH, decimate_minmax, empty_trace, make_figure, outside_legend, set_changed,
                     set_label, side_name, span_zero_line, zero_line)
 
 
@@ -15,7 +15,6 @@ class TireLoadsView(TabView):
 
     def __init__(self, **params):
         super().__init__(**params)
-        self._parts = FigureParts()  # the stateless models its figures share
         self.x_range = Range1d(0, self.state.duration)
         self.sources: dict[tuple[str, str], ColumnDataSource] = {}
         self.figures = []
@@ -24,11 +23,11 @@ class TireLoadsView(TabView):
         for axle in (1, 2, 3):
             out = f"F_t{axle}"
             fig = make_figure(f"Axle {axle} dynamic tire force {out} (+ = compression)", "F [N]", x_range=self.x_range, height=240,
-                              parts=self._parts)
+                              parts=self.parts)
             self._add_lines(fig, out, out)
         # the rear-axle difference shows the equalization directly
         diff = make_figure("Rear load sharing F_t2 − F_t3 (0 = equal)", "ΔF [N]", x_range=self.x_range, height=240,
-                           parts=self._parts)
+                           parts=self.parts)
         self._add_lines(diff, "dF23", "F_t2 − F_t3")
         self.table = pn.pane.HTML("", sizing_mode="stretch_width")
         self.state.param.watch(self.schedule, ["result"])
