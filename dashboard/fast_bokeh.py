@@ -25,6 +25,10 @@ Building and serializing a Bokeh document reads every property's default many ti
 - A property given to a new model (``Plot(x_range=...)``) is set after its old value is read, to
   compare and to notify; for a model-valued property that read makes the default model (a
   ``DataRange1d``, a ``Title``), which is thrown away at once: ~80 of the ~1000 models made for a page.
+  The value is validated anew each time (the same colours, names and numbers: half a model's cost),
+  and the notification, of a model with no document and no callbacks yet, reaches no one.
+- ``HasProps.__init__`` makes every default that is a new object for each model, ~5 empty
+  containers a model (``tags``, ``js_event_callbacks``, ``stylesheets``...): ~30 us a model.
 
 The defaults depend only on a class and a property, which never change once defined.
 :func:`install` therefore memoizes them (a themed one by its theme value, as Panel's designs
@@ -35,10 +39,13 @@ them (a property without a default is still read, so that an unset one raises as
 keeps each model's ref, looks a known model up when a message meets it, walks the graph
 reading set values directly and skipping stable defaults that hold no model, keeps each data
 spec's value type without strings, fixes the two settings at their current values, lists each
-class's properties with a default made at once, and sets a property given to a new model
-against its memoized default, or, for a model-valued one, without making its default at all
-(nothing can observe the old value of a model under construction: it has no document and no
-callbacks yet). The documents and messages are the same:
+class's properties with a default made at once, leaves an empty container default to be made
+when first read (as Bokeh makes any default not made in ``__init__``; the serializer leaves an
+unchanged one out either way), and sets a property given to a new model against its memoized
+default, or, for a model-valued one, without making its default at all, with an immutable value
+prepared once per property and value, and without notifying (nothing can observe the old value
+of a model under construction: it has no document and no callbacks yet). The documents and
+messages are the same:
 ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
 without it and compares. :func:`uninstall` restores Bokeh's own functions.
 """
@@ -170,45 +177,123 @@ def _makes_model_default(descriptor: PropertyDescriptor, cls: type[HasProps]) ->
     return makes
 
 
+def _default_to_compare(descriptor: PropertyDescriptor, cls: type[HasProps]) -> Any:
+    """The unthemed default of a property, to compare a given value with: the memo's own (compared, never changed)."""
+    entry = descriptor.property.__dict__.get("_fast_bokeh_defaults", {}).get((cls, descriptor.name, False), _NOT_READ)
+    if entry is _NOT_READ:
+        return descriptor.property.themed_default(cls, descriptor.name, None)  # computed and memoized now
+    kind = type(entry)
+    if kind is _Copied:
+        return entry.value
+    if kind is _Fresh:
+        return entry.kind()
+    return entry
+
+
+#: Prepared values memoized per property (a bound: a slider's value, say, differs between sessions).
+_PREPARED_PER_PROPERTY = 256
+
+
+def _prepare_given(prop: Property, obj: HasProps, name: str, value: Any) -> Any:
+    """``prop.prepare_value`` (validate, convert) memoized for an immutable value that prepares to an immutable one.
+
+    Preparing depends only on the property and the value, but for a property's assertions on its owner
+    (then not memoized); half of a new model's cost is validating the same colours, names and numbers.
+    """
+    if prop.assertions or not _is_immutable(value):
+        return prop.prepare_value(obj, name, value)
+    cache = prop.__dict__.get("_fast_bokeh_prepared")
+    if cache is None:
+        cache = prop.__dict__["_fast_bokeh_prepared"] = {}
+    # by type too: 1, 1.0 and True are equal keys, (5, 10) and (5.0, 10.0) too
+    key = (type(value), value) if type(value) is not tuple else (tuple, tuple(map(type, value)), value)
+    try:
+        return cache[key]
+    except KeyError:
+        prepared = prop.prepare_value(obj, name, value)
+        if _is_immutable(prepared) and len(cache) < _PREPARED_PER_PROPERTY:
+            cache[key] = prepared
+        return prepared
+
+
 def _descriptor_set(self: PropertyDescriptor, obj: HasProps, value: Any, *, setter: Any = None) -> None:
-    if obj._initialized or "_property_values" not in obj.__dict__ or self.name in obj._property_values \
-            or obj.__dict__.get("__themed_values__") is not None:
+    state = obj.__dict__
+    if obj._initialized or "_property_values" not in state or self.name in obj._property_values \
+            or state.get("__themed_values__") is not None or state.get("_callbacks") or state.get("_document") is not None:
         return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
-    # HasProps.__init__ setting a given value: Bokeh's __set__ with a default model not made at all, and
-    # a stable default read straight from the memo (an unstable one Bokeh keeps when the value equals it)
-    if _makes_model_default(self, type(obj)):
+    # HasProps.__init__ setting a given value: Bokeh's __set__ (and _set) for a model with no document, no
+    # callbacks and no theme, so nothing to notify; compared with its default as Bokeh compares (an equal
+    # value leaves the property unset), where a default model is not made at all and a stable default is
+    # read from the memo
+    cls = type(obj)
+    if _makes_model_default(self, cls):
         old = _NOT_READ
+    elif self.name in _unstable_defaults(obj).lazy:
+        old = _default_to_compare(self, cls)  # an empty container, made when first read (see _hasprops_init)
     elif self.has_unstable_default(obj):
         return _ORIGINAL["descriptor_set"](self, obj, value, setter=setter)
     else:
-        old = self.instance_default(obj)
-    self._set(obj, old, self.property.prepare_value(obj, self.name, value), setter=setter)
+        old = _default_to_compare(self, cls)
+    value = _prepare_given(self.property, obj, self.name, value)
+    if value is Undefined:
+        raise RuntimeError(f"internal error attempting to set Undefined value for property {self.name!r}")
+    if self.property.matches(value, old):
+        return
+    if isinstance(value, PropertyValueContainer):
+        value._register_owner(obj, self)
+    obj._property_values[self.name] = value
 
 
-_UNSTABLE_DEFAULTS: dict[type[HasProps], tuple[tuple[str, PropertyDescriptor], ...]] = {}
+class _UnstableDefaults(NamedTuple):
+    """A class's properties whose default is a new object for each model (Bokeh makes them all in __init__)."""
+
+    eager: tuple[tuple[str, PropertyDescriptor], ...]  #: made in __init__ as Bokeh makes them (a model, ...)
+    lazy: frozenset[str]  #: a plain empty container, made when first read (~5 a model, ~30 us: nothing observes it before)
+
+
+_UNSTABLE_DEFAULTS: dict[type[HasProps], _UnstableDefaults] = {}
+
+
+def _unstable_defaults(obj: HasProps) -> _UnstableDefaults:
+    cls = type(obj)
+    found = _UNSTABLE_DEFAULTS.get(cls)
+    if found is None:
+        unstable = [(name, descriptor) for name in cls.properties(_with_props=True)
+                    if (descriptor := cls.lookup(name)).has_unstable_default(obj)]
+        lazy = frozenset(name for name, descriptor in unstable if _is_fresh_container(descriptor, cls))
+        found = _UNSTABLE_DEFAULTS[cls] = _UnstableDefaults(tuple(item for item in unstable if item[0] not in lazy), lazy)
+    return found
+
+
+def _is_fresh_container(descriptor: PropertyDescriptor, cls: type[HasProps]) -> bool:
+    """Whether the unthemed default is a new empty property container for each model (the memo's ``_Fresh``).
+
+    Only Bokeh's containers (``PropertyValueList``...): the serializer leaves an unchanged one out, but sends a
+    plain list default (``Selection.indices``) made in ``__init__``.
+    """
+    descriptor.property.themed_default(cls, descriptor.name, None)  # memoized now
+    entry = descriptor.property.__dict__["_fast_bokeh_defaults"].get((cls, descriptor.name, False))
+    return type(entry) is _Fresh and issubclass(entry.kind, PropertyValueContainer)
 
 
 def _hasprops_init(self: HasProps, **properties: Any) -> None:
-    # Bokeh's HasProps.__init__, with the properties whose default it makes at once (the unstable ones)
-    # listed once per class instead of looked up among all of them for every model
+    # Bokeh's HasProps.__init__, with the properties whose default it makes at once (the unstable ones) listed
+    # once per class instead of looked up among all of them for every model, and those that are a plain empty
+    # container left to be made when first read, as Bokeh makes any default it did not make here: reads and
+    # the serializer see the same value (an unchanged default container is not sent), walks skip it (no model)
     super(HasProps, self).__init__()
-    self._property_values = {}
-    self._unstable_default_values = {}
-    self._unstable_themed_values = {}
+    values = self.__dict__
+    values["_property_values"] = {}
+    values["_unstable_default_values"] = {}
+    values["_unstable_themed_values"] = {}
     for name, value in properties.items():
         if value is Undefined or value is Intrinsic:
             continue
         setattr(self, name, value)
-    cls = type(self)
-    unstable = _UNSTABLE_DEFAULTS.get(cls)
-    if unstable is None:
-        unstable = _UNSTABLE_DEFAULTS[cls] = tuple(
-            (name, descriptor) for name in cls.properties(_with_props=True)
-            if (descriptor := cls.lookup(name)).has_unstable_default(self))
-    for name, descriptor in unstable:
+    for name, descriptor in _unstable_defaults(self).eager:
         if name not in properties:
             descriptor._get(self)  # this fills in `_unstable_*_values`
-    self._initialized = True
+    values["_initialized"] = True
 
 
 @functools.cache
@@ -335,17 +420,19 @@ _MODEL_FREE: dict[type[HasProps], frozenset[str]] = {}
 
 
 def _model_free_defaults(obj: HasProps) -> frozenset[str]:
-    """The reference properties of ``type(obj)`` whose unthemed default is stable and holds no model.
+    """The reference properties of ``type(obj)`` whose unthemed default is stable and holds no model, or is an
+    empty container made when first read (see :func:`_hasprops_init`).
 
-    Reading one unset has no effect and yields nothing to visit, so a walk need not read it.
+    Reading one unset yields nothing to visit, so a walk need not read it.
     """
     cls = type(obj)
     free = _MODEL_FREE.get(cls)
     if free is None:
+        lazy = _unstable_defaults(obj).lazy
         free = _MODEL_FREE[cls] = frozenset(
             name for name in _reference_properties(cls)
-            if not (descriptor := cls.lookup(name)).has_unstable_default(obj)
-            and _is_immutable(descriptor.property.themed_default(cls, name, None)))
+            if name in lazy or (not (descriptor := cls.lookup(name)).has_unstable_default(obj)
+                                and _is_immutable(descriptor.property.themed_default(cls, name, None))))
     return free
 
 

@@ -228,6 +228,52 @@ def test_a_changed_default_container_is_sent_and_an_untouched_one_is_not():
         assert div.properties_with_values(include_defaults=False)["tags"] == ["x"]
 
 
+def test_an_empty_container_default_is_made_when_first_read_and_behaves_as_bokehs():
+    """Bokeh makes ``tags``, ``css_classes``... in ``__init__``; the memo when first read: the same object from then on,
+    a change notifies the same (old, new) and is sent, an untouched one is not."""
+    seen = {}
+    for enabled in (False, True):
+        with installed(enabled):
+            div = Div(text="x")
+            assert ("tags" in div._unstable_default_values) is not enabled  # the memo has not made it yet
+            tags = div.tags
+            assert tags is div.tags == [] and isinstance(tags, PropertyValueContainer)
+            events = seen[enabled] = []
+            div.on_change("tags", lambda attr, old, new: events.append((attr, list(old), list(new))))
+            div.tags.append("a")
+            assert div.properties_with_values(include_defaults=False)["tags"] == ["a"]
+            assert "css_classes" not in div.properties_with_values(include_defaults=False)
+    assert seen[True] == seen[False] == [("tags", [], ["a"])]
+
+
+def test_a_given_value_is_validated_and_converted_as_bokeh_does_every_time():
+    """A given immutable value is prepared once per property and value: an invalid one still raises each time,
+    a colour or a column name is sent as Bokeh sends it, and 1 and 1.0, or (0, 1) and (0.0, 1.0), stay apart."""
+    from bokeh.models import Circle, Range1d, Scatter, Slider
+
+    def build():
+        return [Range1d(bounds=(0, 1)), Range1d(bounds=(0.0, 1.0)), Scatter(fill_color=(10, 20, 30)), Scatter(fill_color="x"),
+                Slider(start=0, end=1, value=1), Slider(start=0, end=1, value=1.0)]
+
+    def sent(model) -> str:  # its attributes as the browser receives them (5 and 5.0 differ)
+        from bokeh.core.serialization import Serializer
+
+        return json.dumps(Serializer().encode(model)["attributes"], sort_keys=True)
+
+    with installed(False):
+        own = [sent(model) for model in build()]
+    with installed(True):
+        for _ in range(2):  # the second round is served from the memo
+            assert [sent(model) for model in build()] == own
+            with pytest.raises(ValueError, match="Distances must be positive"):
+                Circle(radius=-1.0)
+            with pytest.raises(ValueError, match="failed to validate"):
+                Slider(start=0, end=1, value=0.5, bar_color="not a colour")
+    assert '"bounds": [0, 1]' in own[0] and '"bounds": [0.0, 1.0]' in own[1]
+    assert '"value": [10, 20, 30]' in own[2] and '"field": "x"' in own[3]  # a colour value, a column name
+    assert '"value": 1}' in own[4] and '"value": 1.0}' in own[5]
+
+
 def test_theme_values_still_win_over_defaults():
     theme = Theme(json={"attrs": {"Title": {"text_font_size": "31px"}, "Plot": {"width": 321}}})
     for enabled in (False, True):
