@@ -137,6 +137,34 @@ def _frame(opcode: int, payload: bytes) -> tuple[bytes, bytes]:
     return head, payload
 
 
+def _plain_websocket(handler):
+    """The handler's websocket protocol if its frames can be written as bytes here (not compressed, not masked)."""
+    ws = getattr(handler, "ws_connection", None)
+    if not isinstance(ws, WebSocketProtocol13) or ws._compressor is not None or ws.mask_outgoing:
+        return None
+    return ws
+
+
+def _message_bytes(msg) -> bytes:
+    """A Bokeh message as the frames ``Message.send`` writes one by one: header, metadata, content, then each
+    buffer's ref and bytes; joined, the message's one copy (a frame's header and payload are not joined first)."""
+    texts = (msg.header_json, msg.metadata_json, msg.content_json)
+    parts = [part for text in texts for part in _frame(0x1, text.encode("utf-8"))]
+    for buffer in msg._buffers:
+        parts += [*_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), *_frame(0x2, buffer.to_bytes())]
+    return b"".join(parts)
+
+
+def _write(ws, data: bytes):
+    """Write a message's frames to the websocket's stream at once: the stream's future, or None if it is closed."""
+    try:
+        written = ws.stream.write(data)
+    except StreamClosedError:
+        return None
+    ws._wire_bytes_out += len(data)
+    return written
+
+
 def dispatch_in_one_write(conn, events=None, msg=None) -> list:
     """Panel's ``dispatch_tornado`` with a message's websocket frames written in one go.
 
@@ -146,9 +174,8 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
     ~45 ms.  The frames are the same, in the same order; with compression negotiated Panel's own
     function writes them.
     """
-    socket = conn._socket
-    ws = getattr(socket, "ws_connection", None)
-    if not isinstance(ws, WebSocketProtocol13) or ws._compressor is not None or ws.mask_outgoing:
+    ws = _plain_websocket(conn._socket)
+    if ws is None:
         return _PANEL_DISPATCH(conn, events, msg)
     if ws.is_closing():
         return []
@@ -156,16 +183,7 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
         if not events:
             return []
         msg = conn.protocol.create("PATCH-DOC", events)
-    texts = (msg.header_json, msg.metadata_json, msg.content_json)
-    parts = [part for text in texts for part in _frame(0x1, text.encode("utf-8"))]
-    for buffer in msg._buffers:
-        parts += [*_frame(0x1, json.dumps(buffer.ref).encode("utf-8")), *_frame(0x2, buffer.to_bytes())]
-    data = b"".join(parts)  # the message's one copy (a frame's header and payload are not joined first)
-    try:
-        written = ws.stream.write(data)
-    except StreamClosedError:
-        written = None
-    ws._wire_bytes_out += len(data)
+    written = _write(ws, _message_bytes(msg))
 
     async def sent() -> None:
         if written is None:
@@ -178,17 +196,44 @@ def dispatch_in_one_write(conn, events=None, msg=None) -> list:
     return [asyncio.ensure_future(sent())]
 
 
-def websocket_messages_in_one_write() -> None:
-    """Make Panel write each patch message with :func:`dispatch_in_one_write` (idempotent)."""
-    import panel.io.document as panel_document
+async def send_message_in_one_write(handler, message) -> None:
+    """Bokeh's ``WSHandler.send_message`` with the message's frames written in one go (under its write lock).
 
-    global _PANEL_DISPATCH
+    The page's whole document (the reply to the browser's PULL-DOC) is ~280 buffers, ~570
+    frames: written one by one, a socket write and an await each, a twentieth of a new
+    session's server CPU.  The same frames, in the same order; with compression negotiated
+    Bokeh's own method writes them.
+    """
+    ws = _plain_websocket(handler)
+    if ws is None:
+        return await _BOKEH_SEND_MESSAGE(handler, message)
+    with await handler.write_lock.acquire():
+        written = None if ws.is_closing() else _write(ws, _message_bytes(message))
+        try:
+            if written is None:
+                raise StreamClosedError()
+            await written
+        except StreamClosedError:
+            log.warning("Failed sending message as connection was closed")  # Bokeh's words; on_close() follows
+
+
+def websocket_messages_in_one_write() -> None:
+    """Make Panel write each patch message, and Bokeh's server every other message (the page's document),
+    in one write (:func:`dispatch_in_one_write`, :func:`send_message_in_one_write`; idempotent)."""
+    import panel.io.document as panel_document
+    from bokeh.server.views.ws import WSHandler
+
+    global _PANEL_DISPATCH, _BOKEH_SEND_MESSAGE
     if panel_document.dispatch_tornado is not dispatch_in_one_write:
         _PANEL_DISPATCH = panel_document.dispatch_tornado
         panel_document.dispatch_tornado = dispatch_in_one_write
+    if WSHandler.send_message is not send_message_in_one_write:
+        _BOKEH_SEND_MESSAGE = WSHandler.send_message
+        WSHandler.send_message = send_message_in_one_write
 
 
 _PANEL_DISPATCH = None
+_BOKEH_SEND_MESSAGE = None
 
 
 def release(session_context) -> dict:
@@ -250,7 +295,7 @@ def prepare_process() -> None:
     - Bokeh recomputes every property default on each read, about half of a
       session's cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
     - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`), and a
-      message's frames in one write (:func:`dispatch_in_one_write`).
+      message's frames in one write (:func:`dispatch_in_one_write`, :func:`send_message_in_one_write`).
     - A session's busy spinner shows its own work only (:mod:`dashboard.busy`): Panel's
       busy state is process-wide, and set every open session's spinner per change.
     """

@@ -230,8 +230,9 @@ def test_each_served_session_has_its_own_spinner(server):
 
 
 def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
-    """A change's patch message, its frames written in one go (sessions.dispatch_in_one_write), is Bokeh's
-    protocol: a Bokeh client applies it and holds the server's new trace, binary buffers included."""
+    """The page's document and a change's patch message, each written in one go (sessions.send_message_in_one_write,
+    sessions.dispatch_in_one_write), are Bokeh's protocol: a Bokeh client builds the document from the one and
+    applies the other, and holds the server's traces, binary buffers included."""
     import numpy as np
     import panel.io.document as panel_document
     from bokeh.events import DocumentReady
@@ -241,8 +242,11 @@ def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
 
     client = _open(server.url)
     try:
+        from bokeh.server.views.ws import WSHandler
+
         assert panel_document.dispatch_tornado is sessions.dispatch_in_one_write  # installed by the first page served
-        client.pull()  # the client's copy of the document, which the server's patches then change
+        assert WSHandler.send_message is sessions.send_message_in_one_write
+        client.pull()  # the client's copy of the document (PULL-DOC: one write), which the server's patches then change
         doc = server.server_document(client.id)
         slider = next(m for m in doc.models if isinstance(m, Slider) and m.title == "speed v [m/s]")
         trace = next(m for m in doc.models if getattr(m, "name", None) == "A z_ch").data_source
