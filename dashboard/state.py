@@ -1,7 +1,8 @@
 """Per-session dashboard state: parameters in, model results out.
 
 One :class:`SessionState` per browser session, created by
-:func:`create_state`; nothing mutable is shared between sessions.  The state
+:func:`create_state`; nothing mutable is shared between sessions but a
+solve's result, by value (:mod:`dashboard.shared_solves`).  The state
 never computes physics itself: it asks ``model`` and keeps the answer.
 A rejected parameter combination sets :attr:`SessionState.error` and keeps
 the last valid :attr:`SessionState.result` on screen.
@@ -12,7 +13,6 @@ from __future__ import annotations
 import functools
 import json
 import math
-import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
@@ -43,6 +43,8 @@ from model.time_sweep import time_domain_sweep
 from model.comfort import ride_comfort
 from model.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
 from model.loads import StaticLoads, static_axle_loads, tire_load_report
+
+from .shared_solves import shared_solves, solve_key
 
 __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES",
            "FREQUENCIES_HZ", "FREQUENCY_OUTPUTS", "SWEEP_SPEEDS", "RANDOM_ROAD_LENGTH", "MODEL_KINDS", "COMPARISONS",
@@ -370,14 +372,13 @@ class SessionState(param.Parameterized):
     @param.depends("values", "variant_a", "variant_b", "model_a", "model_b", "road", "bump_height", "ramp_length", "plateau_length",
                    "speed", "start_time", "road_class", "road_seed", "duration", "dt", "road_csv", watch=True)
     def recompute(self) -> None:
-        """Solve both sides; on rejection keep the last result and set ``error``."""
-        started = time.perf_counter()
+        """Solve both sides (a solve of the same settings is shared: :mod:`dashboard.shared_solves`); on rejection
+        keep the last result and set ``error``."""
         try:
-            result = self._solve()
+            result = shared_solves.solve(solve_key(self), self._solve)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
             self.error = str(err)
             return
-        result.compute_ms = 1e3 * (time.perf_counter() - started)
         with param.parameterized.batch_call_watchers(self):
             self.error = ""
             self.result = result
