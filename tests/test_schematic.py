@@ -43,8 +43,9 @@ def state():
 
 
 def replaced(result, **changes):
-    """A shallow copy of a result with some fields changed (a Result or a stand-in)."""
+    """A shallow copy of a result with some fields changed (a Result or a stand-in), without the original's caches."""
     out = copy.copy(result)
+    out.extras = {}  # derived from the original's fields (e.g. its frames)
     for name, value in changes.items():
         setattr(out, name, value)
     return out
@@ -74,7 +75,7 @@ def drive(road, variant="9dof", speed=5.0, duration=3.0, dt=DRIVE_DT, nonlinear=
         key = f"{variant} nonlinear" if nonlinear else variant
         vr.label, vr.nonlinear = key, nonlinear
     return SimpleNamespace(parameters=p.values(), t=t, u=u, variants={key: vr}, order=(key, key),
-                           speed=float(speed), road=road, road_label=type(road).__name__)
+                           speed=float(speed), road=road, road_label=type(road).__name__, extras={})
 
 
 def rough(variant="9dof", nonlinear=True, **kw):

@@ -102,3 +102,13 @@ def test_only_the_last_few_solves_are_kept():
     assert solves.solve("a", solve) is a and len(made) == 3
     solves.solve("b", solve)
     assert len(made) == 4 and solves.hits == 2
+
+
+def test_sessions_sharing_a_solve_share_its_side_view_frames():
+    from dashboard.views.schematic import SchematicView
+
+    first, second = create_state(), create_state()
+    one, two = SchematicView(state=first), SchematicView(state=second)
+    assert two.frames is one.frames and two.drawing is one.drawing  # made once, for the shared result
+    second.speed = first.speed + 2.0
+    assert two.frames is not one.frames and two.frames.speed == second.speed != one.frames.speed

@@ -367,14 +367,21 @@ def schematic_frames(result, variant: str, mode: tuple[str, int] | None = None) 
         The side (key of ``result.variants``) of the time response.
     mode : (side or variant, index), optional
         A selected mode; ignored unless it exists in ``result``.
+
+    Kept in ``result.extras``: a result is shared by the sessions that solved the same
+    settings, and so are its frames (none of them changes them).
     """
     selected = mode_index(result, mode, prefer=variant)
-    if selected is not None:
-        name, index = selected
-        draw = result_drawing(result, name, road=False)
-        return draw, mode_frames(result, name, index, draw)
-    draw = result_drawing(result, variant)
-    return draw, time_frames(result, variant, draw)
+    key = ("schematic_frames", variant if selected is None else None, selected)
+    if key not in result.extras:
+        if selected is not None:
+            name, index = selected
+            draw = result_drawing(result, name, road=False)
+            result.extras[key] = (draw, mode_frames(result, name, index, draw))
+        else:
+            draw = result_drawing(result, variant)
+            result.extras[key] = (draw, time_frames(result, variant, draw))
+    return result.extras[key]
 
 
 def frame_label(frames: Frames | None, k: int) -> str:
