@@ -13,7 +13,7 @@ import math
 
 import panel as pn
 import param
-from bokeh.models import Column, Row
+from bokeh.models import Column
 
 from model import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
 
@@ -224,7 +224,7 @@ class Controls(pn.viewable.Viewer):
             # each side is a variant and a model: the linear state space or it with friction, stops and lift-off
             variant = self._select(f"variant_{slot}", f"variant {slot.upper()} ({style})", width=140, min_width=140)
             model = self._toggle(f"model_{slot}", width=150, margin=(27, 5, 5, 5))
-            return Row(**kit._props("row", dict(children=[variant, kit.with_help(model, s.param[f"model_{slot}"].doc)])))
+            return kit.row([variant, kit.with_help(model, s.param[f"model_{slot}"].doc)])
 
         cards = [
             kit.card("Compare", [

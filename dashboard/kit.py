@@ -28,7 +28,7 @@ from bokeh.models import Div, GridBox, ImportedStyleSheet, Row, Slider, Spinner,
 from bokeh.models.dom import HTML as DomHTML
 from panel.io.resources import patch_stylesheet
 from panel.io.state import set_curdoc, state as pn_state
-from panel.models.layout import Card
+from panel.models.layout import Card, Column as PanelColumn
 from panel.models.markup import HTML
 from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
 
@@ -48,6 +48,7 @@ def _samples() -> dict[str, pn.viewable.Viewable]:
         "int_input": pn.widgets.IntInput(label="x", value=1),
         "markdown": pn.pane.Markdown("x"),
         "row": pn.Row(sizing_mode="stretch_width"),
+        "column": pn.Column(sizing_mode="stretch_width"),
         "tooltip_icon": pn.widgets.TooltipIcon(value="x"),
         "card": pn.Card(title="x", sizing_mode="stretch_width"),
         "gridbox": pn.GridBox(ncols=2, sizing_mode="stretch_width"),
@@ -104,7 +105,7 @@ def looks() -> dict[str, dict]:
             header = model.children[0]
             out["card_header"] = look(header)
             out["card_title"] = look(header.children[0])
-    for kind in ("card", "row"):
+    for kind in ("card", "row", "column"):
         out[kind].pop("min_width", None)  # Panel derives it from the children
     return out
 
@@ -219,21 +220,40 @@ class Kit:
     def markdown(self, text: str, **props) -> HTML:
         return HTML(**self._props("markdown", dict(text=markdown_html(text), **props)))
 
+    def help_icon(self, text: str, **props) -> TooltipIcon:
+        """An (i) icon whose tooltip is ``text``, as Panel's ``TooltipIcon`` widget."""
+        return TooltipIcon(**self._props("tooltip_icon", dict(description=tooltip(text), **props)))
+
     def with_help(self, widget, text: str) -> Row:
         """A widget with an (i) tooltip beside it (a slider has no description of its own)."""
-        icon = TooltipIcon(**self._props("tooltip_icon", dict(description=tooltip(text),
-                                                               width=20, min_width=20, margin=(30, 0, 0, 0), align="center")))
-        return Row(**self._props("row", dict(children=[widget, icon])))
+        icon = self.help_icon(text, width=20, min_width=20, margin=(30, 0, 0, 0), align="center")
+        return self.row([widget, icon])
+
+    def row(self, children: list, **props) -> Row:
+        """Models side by side, as Panel's ``Row`` draws them."""
+        return Row(**self._props("row", dict(children=children, **props)))
+
+    def column(self, children: list, **props) -> PanelColumn:
+        """Models one under the other, as Panel's ``Column`` draws them (Panel's own Bokeh model of it)."""
+        return PanelColumn(**self._props("column", dict(children=children, **props)))
+
+    def as_panes(self, models: list) -> list:
+        """Give Bokeh models (figures, buttons) the style sheets Panel's Bokeh pane gives the model it shows.
+
+        They can then sit in a bare Bokeh layout, in one Panel pane, as if each had its own:
+        a Panel pane costs ~0.8 ms of every new session to make.
+        """
+        pane_sheets = self._props("bokeh_pane", {})["stylesheets"]
+        for model in models:
+            model.stylesheets = [*pane_sheets, *model.stylesheets]
+        return models
 
     def grid(self, children: list, ncols: int, **props) -> GridBox:
         """Bokeh models (figures) in ``ncols`` equal columns, drawn as Panel's GridBox of Bokeh panes draws them.
 
-        One pane for the grid instead of one per figure: a Panel pane costs ~0.8 ms
-        of every new session to make, and the time tab has nine figures.
+        One pane for the grid instead of one per figure (the time tab has nine figures).
         """
-        pane_sheets = self._props("bokeh_pane", {})["stylesheets"]
-        for child in children:  # what Panel's Bokeh pane gives the model it shows
-            child.stylesheets = [*pane_sheets, *child.stylesheets]
+        self.as_panes(children)
         cells = [(child, index // ncols, index % ncols, 1, 1) for index, child in enumerate(children)]
         # as Panel's GridBox: a dimension in which every child stretches is shared equally
         equal = [f"equal-{dim}" for dim in ("width", "height")

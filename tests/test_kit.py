@@ -67,6 +67,45 @@ def test_a_kit_grid_in_one_pane_is_drawn_as_panels_grid_of_panes():
         assert _sheets(a) == _sheets(b)
 
 
+def test_kit_columns_and_rows_of_models_in_one_pane_are_drawn_as_panels_layouts_of_panes():
+    """The side view's layout: a Column of a figure and a Row of buttons, a slider and an (i) icon, in one pane."""
+    from bokeh.models import Button
+    from bokeh.plotting import figure
+
+    def models():
+        return figure(height=250, sizing_mode="stretch_width"), Button(label="go", width=90), Slider(start=0, end=1, value=0)
+
+    fig, button, slider = models()
+    theirs = _panel_model(pn.Column(pn.pane.Bokeh(fig, sizing_mode="stretch_width"),
+                                    pn.Row(pn.pane.Bokeh(button), pn.pane.Bokeh(slider), pn.widgets.TooltipIcon(value="help"),
+                                           sizing_mode="stretch_width"),
+                                    sizing_mode="stretch_width"))
+    kit = Kit()
+    fig, button, slider = models()
+    column = kit.column([*kit.as_panes([fig]), kit.row([*kit.as_panes([button, slider]), kit.help_icon("help")],
+                                                       sizing_mode="stretch_width")], sizing_mode="stretch_width")
+    ours = _panel_model(pn.pane.Bokeh(column, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets)))
+    assert ours is column
+    assert sorted(map(str, _sheets(ours))) == sorted(map(str, _sheets(theirs)))  # the pane's root: order aside
+
+    def walk(model):
+        yield model
+        for child in getattr(model, "children", []):
+            yield from walk(child)
+
+    pairs = list(zip(walk(ours), walk(theirs)))
+    assert len(pairs) == 6 and len(list(walk(ours))) == len(list(walk(theirs)))
+    for a, b in pairs:
+        assert type(a) is type(b)
+        if a is not ours:
+            assert _sheets(a) == _sheets(b), type(a).__name__
+        for prop in ("css_classes", "margin", "sizing_mode", "align"):
+            assert getattr(a, prop) == getattr(b, prop), (type(a).__name__, prop)
+    # the same tooltip; a text without Markdown is its own content (Panel's: that text rendered as HTML)
+    assert ours.children[1].children[-1].description.content == "help"
+    assert "".join(theirs.children[1].children[-1].description.content.html).strip() == "<p>help</p>"
+
+
 def test_every_sidebar_tooltip_stays_in_the_browser():
     """BokehJS gives a shown input's description a DOM element as its target: a synced one would send it and break the page."""
     from dashboard.controls import Controls

@@ -431,13 +431,13 @@ def test_view_variant_toggle():
     v = SchematicView(state=s)
     drawn = lambda group: [n for n in v.sources[group].data["name"] if n]  # noqa: E731  (padding has no name)
     assert v.drawing.has("beam") and len(drawn("beam")) == 1
-    assert set(v.toggle.options) == {"A: 8dof", "B: 9dof"}
-    v.toggle.value = "A"
+    assert v.toggle.labels == ["A: 8dof", "B: 9dof"] and v.toggle.active == 1  # B, the walking beam, is drawn
+    v.toggle.active = 0  # a click on A
     assert s.schematic_variant == "A" and v.drawing.variant == "8dof"
     assert not v.drawing.has("beam") and len(drawn("beam")) == 0
     assert len(v.sources["beam"].data["xs"]) == 1  # the source keeps its length: BokehJS crashes on a shrinking one
     s.schematic_variant = "B"
-    assert v.toggle.value == "B" and v.drawing.has("beam")
+    assert v.toggle.active == 1 and v.drawing.has("beam")
 
 
 def test_view_mode_and_back():
@@ -456,8 +456,8 @@ def test_view_mode_and_back():
     # a mode of the other variant is drawn as that variant; picking a variant returns to its time response
     s.selected_mode = ("8dof", 0)
     assert v.drawing.variant == "8dof" and v.frames.mode
-    assert s.schematic_variant == "A" and v.toggle.value == "A"  # the toggle shows what is drawn
-    v.toggle.value = "B"
+    assert s.schematic_variant == "A" and v.toggle.active == 0  # the toggle shows what is drawn
+    v.toggle.active = 1
     assert s.selected_mode is None and v.drawing.variant == "9dof" and not v.frames.mode
     # as the modes table sets them: both at once
     with param.parameterized.batch_call_watchers(s):
@@ -591,7 +591,7 @@ def test_browser_callback_shows_flight_and_stops():
     """In node: a frame with a wheel in flight, one with each stop engaged, one where a linear tire pulls."""
     v = SchematicView(state=(s := create_state()))
     s.result = rough()
-    assert v.frames.nonlinear and set(v.toggle.options) == {"A: 9dof nonlinear", "B: 9dof nonlinear"}
+    assert v.frames.nonlinear and v.toggle.labels == ["A: 9dof nonlinear", "B: 9dof nonlinear"]
     assert v.flags_source.data["g"].size == v.frames.n * len(FLAG_COLUMNS) and v.payload_bytes < 300_000
     g = v.frames.flags
     frames = {"flight": int(np.flatnonzero(g[:, 0] == 0)[0]), "compression": int(np.flatnonzero(g[:, 6:].max(1) > 0)[0]),

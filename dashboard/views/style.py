@@ -23,6 +23,7 @@ from bokeh.models.annotations.geometry import DEFAULT_BOX_ANNOTATION_HANDLES
 from bokeh.models.tools import DEFAULT_BOX_ZOOM_OVERLAY
 from bokeh.plotting import figure
 
+from ..prototypes import COPYABLE
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
 
 DASH = {"A": "solid", "B": "dashed"}
@@ -250,6 +251,9 @@ class FigureParts:
         """A box zoom tool (its overlay is per tool: each plot draws its own drag box)."""
         overlay = BoxAnnotation(**DEFAULT_BOX_ZOOM_OVERLAY._kwargs, handles=self.box_handles)
         return BoxZoomTool(dimensions="both", overlay=overlay)  # as bokeh.plotting makes "box_zoom"
+
+
+COPYABLE.add(FigureParts)  # a prototype's copy (dashboard.prototypes) has its own parts
 
 
 #: The hover readout of a plot's lines: the line's name and the point under the mouse.

@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, Span
 
 from ..kit import Kit
+from ..prototypes import prototype
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX
-from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, add_glyph, decimate_minmax, empty_trace, make_figure,
-                    outside_legend, set_changed, set_label, side_name, slot_color)
+from .style import (DASH, ROAD_COLORS, WIDTH, ZERO_COLOR, Caption, FigureParts, add_glyph, decimate_minmax, empty_trace,
+                    make_figure, outside_legend, set_changed, set_label, side_name, slot_color)
 
 #: (title, DOF outputs) per plot; the quantity switch prefixes v_ / a_.
 PLOTS = (
@@ -65,59 +68,80 @@ def y_label(output: str, prefix: str) -> str:
     return f"{prefix}{output} [{angular if output.startswith('th') else linear}]"
 
 
+class TimeModels(NamedTuple):
+    """The time tab's Bokeh models (the same in every session until its first data): see :func:`time_models`."""
+
+    parts: FigureParts
+    x_range: Range1d
+    figures: list  #: one per PLOTS entry, then the road plot
+    legends: list
+    sources: dict  #: (slot, output) or ("road", "u1"...) -> its line's source
+    items: list  #: (LegendItem, slot, DOF output) of every side's line: renamed from each result
+    strip: ContactStrip  #: the tire-contact strip under the plots, on the same x range
+
+
+def _figure_sources() -> list[list[tuple[str, str]]]:
+    """The source keys drawn in each figure of :class:`TimeModels` (its y range is fitted to them)."""
+    keys = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
+    return [*keys, [("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)]]
+
+
+@prototype
+def time_models() -> TimeModels:
+    """The time plots with empty traces, their legends, the browser's fit of their y ranges and the contact strip
+    (a copy per call)."""
+    parts = FigureParts()
+    x_range = Range1d(0, 1)
+    sources: dict[tuple[str, str], ColumnDataSource] = {}
+    figures, legends, all_items = [], [], []
+    for title, outputs in PLOTS:
+        fig = make_figure(title, outputs[0], x_range=x_range, y_range=Range1d(-1.0, 1.0),
+                          height=240 if len(outputs) == 1 else 300, parts=parts)
+        items = []
+        for index, out in enumerate(outputs):
+            for slot in ("A", "B"):  # A/B pairs: one legend row per output
+                src = sources[(slot, out)] = empty_trace(parts)
+                r = add_glyph(fig, Line, src, x="x", y="y", line_color=slot_color(slot, index, len(outputs)),
+                              line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
+                item = LegendItem(label=f"{slot}: {out}", renderers=[r])
+                items.append(item)
+                all_items.append((item, slot, out))
+        legends.append(outside_legend(fig, items, ncols=2))
+        figures.append(fig)
+    road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=x_range, y_range=Range1d(-1.0, 1.0),
+                       height=240, parts=parts)
+    items = []
+    for i, colour in enumerate(ROAD_COLORS, start=1):
+        src = sources[("road", f"u{i}")] = empty_trace(parts)
+        items.append(LegendItem(label=f"u{i}: axle {i}",
+                                renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
+    legends.append(outside_legend(road, items, ncols=3))
+    figures.append(road)
+    groups = []
+    for fig, keys in zip(figures, _figure_sources()):
+        fig.y_range.syncable = False  # fitted in the browser: nothing to send back
+        groups.append([fig.y_range, [sources[key] for key in keys]])
+    fit = CustomJS(args=dict(groups=groups, padding=0.05), code=FIT_Y_JS)
+    for keys in _figure_sources():
+        for key in keys:
+            sources[key].js_on_change("data", fit)
+    for fig in figures:  # y = 0 for the eye (the fitted ranges always include it)
+        fig.add_layout(Span(location=0.0, dimension="width", line_color=ZERO_COLOR, line_width=0.8, level="underlay"))
+    return TimeModels(parts, x_range, figures, legends, sources, all_items, ContactStrip(x_range, parts))
+
+
 class TimeResponseView(TabView):
     """Linked time plots of both sides; data sources and legends are created once and updated."""
 
     def __init__(self, **params):
         super().__init__(**params)
-        self.x_range = Range1d(0, self.state.duration)
-        parts = self.parts
-        self.sources: dict[tuple[str, str], ColumnDataSource] = {}
-
-        self.figures = []
-        self.legends = []
-        #: (LegendItem, slot, DOF output) of every side's line: renamed from each result
-        self.items: list[tuple[LegendItem, str, str]] = []
-        for title, outputs in PLOTS:
-            fig = make_figure(title, outputs[0], x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
-                              height=240 if len(outputs) == 1 else 300, parts=parts)
-            items = []
-            for index, out in enumerate(outputs):
-                for slot in ("A", "B"):  # A/B pairs: one legend row per output
-                    src = empty_trace(parts)
-                    self.sources[(slot, out)] = src
-                    r = add_glyph(fig, Line, src, x="x", y="y", line_color=slot_color(slot, index, len(outputs)),
-                                  line_dash=DASH[slot], line_width=WIDTH[slot], name=f"{slot} {out}")
-                    item = LegendItem(label=f"{slot}: {out}", renderers=[r])
-                    items.append(item)
-                    self.items.append((item, slot, out))
-            self.legends.append(outside_legend(fig, items, ncols=2))
-            self.figures.append(fig)
-        road = make_figure("Road height under each axle u1, u2, u3", "u [m]", x_range=self.x_range, y_range=Range1d(-1.0, 1.0),
-                           height=240, parts=parts)
-        items = []
-        for i, colour in enumerate(ROAD_COLORS, start=1):
-            src = empty_trace(parts)
-            self.sources[("road", f"u{i}")] = src
-            items.append(LegendItem(label=f"u{i}: axle {i}",
-                                    renderers=[add_glyph(road, Line, src, x="x", y="y", line_color=colour, line_width=2, name=f"u{i}")]))
-        self.legends.append(outside_legend(road, items, ncols=3))
-        self.figures.append(road)
-        #: the source keys drawn in each figure above (its y range is fitted to them: here once, then in the browser)
-        self._figure_sources = [[(slot, out) for out in outputs for slot in ("A", "B")] for _, outputs in PLOTS]
-        self._figure_sources.append([("road", f"u{i}") for i in range(1, len(ROAD_COLORS) + 1)])
+        models = time_models()  # a copy of the process's prototype: every session's plots start alike
+        self.parts, self.x_range, self.sources = models.parts, models.x_range, models.sources
+        self.x_range.end = self.state.duration
+        self.figures, self.legends, self.items = list(models.figures), models.legends, models.items
+        self._figure_sources = _figure_sources()
         self._fitted = False
-        groups = []
-        for fig, keys in zip(self.figures, self._figure_sources):
-            fig.y_range.syncable = False  # fitted in the browser: nothing to send back
-            groups.append([fig.y_range, [self.sources[key] for key in keys]])
-        fit = CustomJS(args=dict(groups=groups, padding=0.05), code=FIT_Y_JS)
-        for keys in self._figure_sources:
-            for key in keys:
-                self.sources[key].js_on_change("data", fit)
-        for fig in self.figures:  # y = 0 for the eye (the fitted ranges always include it)
-            fig.add_layout(Span(location=0.0, dimension="width", line_color=ZERO_COLOR, line_width=0.8, level="underlay"))
-        self.strip = ContactStrip(self.x_range, parts)
+        self.strip = models.strip
         self.figures.append(self.strip.figure)
         self.caption = Caption()
         self.state.param.watch(self.schedule, ["result", "quantity"])

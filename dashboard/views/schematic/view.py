@@ -12,6 +12,7 @@ pushes again when the result, the variant or the selected mode changes.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import panel as pn
@@ -23,6 +24,9 @@ from model.system import same_content
 from model.variants import VARIANTS
 
 from ...after_change import AfterChange
+from ...kit import Kit, tooltip
+from ...prototypes import prototype
+from ...sessions import when_closed
 from ...state import SessionState
 from ..style import FigureParts, add_glyph, add_png_export, set_changed, share_parts
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,
@@ -32,6 +36,7 @@ from .geometry import GROUND_DEPTH, GROUPS, STATE_COLORS, TOP, Drawing
 __all__ = ["SchematicView", "ANIMATE_JS", "PLAYER_INTERVAL_MS"]
 
 PLAYER_INTERVAL_MS = 33  # ≥ 30 frames/s on screen
+SIDES = ("A", "B")  #: the toggle's buttons, in order: the compared sides (state.schematic_variant)
 #: The browser callback, read once (see the file for the arguments it is bound to).
 ANIMATE_JS = Path(__file__).with_name("animate.js").read_text(encoding="utf-8")
 _HEIGHT = 250  # with the controls ~340 px: the side view and a row of plots share a 1280x720 projector
@@ -61,6 +66,120 @@ def _sparse(J: np.ndarray) -> dict:
     return {"v": v.astype(np.int32), "c": c.astype(np.int32), "w": J[v, c].astype(np.float32)}
 
 
+class SideViewModels(NamedTuple):
+    """The side view's Bokeh models, the same in every session until its first push: see :func:`side_view_models`."""
+
+    parts: FigureParts  #: the sources share their selection policy, the renderers their row filter
+    sources: dict  #: glyph group -> its source (fixed length: see SchematicView._push)
+    frames_source: object  #: the frames' sent columns, row-major
+    road_source: object  #: the road profile (its own length)
+    road_s_source: object  #: the drawing's road sample positions, and the axle each lies under (-1: none; there u_i)
+    flags_source: object  #: its own source: another length
+    geometry_source: object
+    jacobian_source: object
+    meta_source: object
+    box_source: object  #: an invisible box (the drawing's extent) the ranges follow
+    time_label: Label
+    figure: object
+    renderers: dict  #: glyph group -> its renderer
+    player: Slider  #: the animation's clock, run by the buttons in the browser
+    play: Button
+    step_back: Button
+    step_on: Button
+    magnification: Slider
+    toggle: object  #: which side is drawn, A or B (SIDES)
+    about: object  #: the (i) icon: what the drawing shows, without taking a line
+    callback_args: dict
+    layout: object  #: all of it, in the look of a Panel Column of the figure and a Row of the controls
+
+
+def _side_figure(parts: FigureParts, sources: dict, box_source, time_label) -> tuple:
+    """The side view's figure and its renderers by glyph group."""
+    # fitted in the browser, never sent back: BokehJS would send each new start and end, which the server never reads
+    x_range, y_range = DataRange1d(range_padding=0.02, syncable=False), DataRange1d(range_padding=0.02, syncable=False)
+    fig = figure(name="side view", height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
+                 x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
+                 toolbar_location="right", title="", x_axis_label="−s: distance ahead of the front axle (m) → driving direction",
+                 y_axis_label="height (m)")
+    fig.toolbar.logo = None
+    fig.toolbar.autohide = True
+    add_png_export(fig)
+    fig.grid.grid_line_alpha = 0.25
+    # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
+    share_parts(fig, parts)
+    box = add_glyph(fig, Scatter, box_source, x="x", y="y", alpha=0, size=0)
+    x_range.renderers = [box]
+    y_range.renderers = [box]
+    renderers = {}
+    for group, kind, style in GROUPS:
+        src = sources[group]
+        if kind == "patches":
+            renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", **style)
+        elif kind == "multi_line":
+            renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", **style)
+        else:
+            renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", **style)
+    fig.add_layout(time_label)
+    return fig, renderers
+
+
+@prototype
+def side_view_models() -> SideViewModels:
+    """The side view's figure, sources, controls and browser callbacks, before any result (a copy per call)."""
+    parts = FigureParts()
+    sources = {group: parts.source(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
+    frames_source = parts.source({"f": np.zeros(0, np.float32)})
+    road_source = parts.source({"h": np.zeros(0, np.float32)})
+    road_s_source = parts.source({"s": np.zeros(0, np.float32), "axle": np.zeros(0, np.int32)})
+    flags_source = parts.source({"g": np.zeros(0, np.float32)})
+    geometry_source = parts.source({"y0": np.zeros(0, np.float32)})
+    jacobian_source = parts.source(_sparse(np.zeros((0, 0))))
+    meta_source = parts.source({"ncol": [0], "nsent": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
+                                "dt": [1.0 / FPS], "mode": [0], "x0": [0.0], "dx": [1.0], "v": [0.0], **_LOOKS})
+    box_source = parts.source({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
+    time_label = Label(x=10, y=10, x_units="screen", y_units="screen", text="no result", text_font_size="12pt",
+                       text_color="#333333")
+    fig, renderers = _side_figure(parts, sources, box_source, time_label)
+
+    # the frame slider is the animation's clock; the buttons run it in the browser (PLAY_JS), no server round trips
+    # a Bokeh model, not a Panel widget: the JS callbacks (CustomJS args) refer to it directly
+    player = Slider(start=0, end=1, value=0, step=1, title="", show_value=False, sizing_mode="stretch_width",
+                    margin=(12, 10, 5, 10))
+    # Bokeh buttons with their CustomJS set before any document holds them: Panel's js_on_click walks the
+    # whole document per call (~0.15 s a session each) and its registry of callbacks would keep a closed
+    # session's widgets alive
+    play = Button(label="▶ Play", width=90, button_type="primary", margin=(5, 5))
+    step_back = Button(label="◀", width=40, margin=(5, 2))  # one frame back
+    step_on = Button(label="▶|", width=40, margin=(5, 2))  # one frame on
+    play_args = {"slider": player, "play": play, "interval": PLAYER_INTERVAL_MS}
+    for button, step in ((play, 0), (step_back, -1), (step_on, 1)):
+        button.js_on_event("button_click", CustomJS(args={**play_args, "step": step}, code=PLAY_JS))
+    # a Bokeh model too (the callbacks' args); the state follows it both ways (SchematicView)
+    magnification = Slider(start=0.5, end=50.0, step=0.5, value=1.0, title="magnification ×", width=170, margin=(0, 10))
+    # the side view's own controls are bare Bokeh models in Panel's look, in one pane (see __panel__)
+    kit = Kit()
+    toggle = kit.toggle(["A", "B"], 0, width=230, sizing_mode=None, margin=(5, 5))
+    about = kit.help_icon("", margin=(12, 5))
+
+    # the sources go to the callback as two lists, looped over in animate.js
+    callback_args = {
+        "player": player, "slider": magnification, "frames": frames_source, "flags": flags_source,
+        "geom": geometry_source, "jac": jacobian_source, "meta": meta_source, "label": time_label,
+        "road": road_source, "road_s": road_s_source,
+        "multi": [sources[g] for g, kind, _ in GROUPS if kind != "circle"],
+        "flat": [sources[g] for g, kind, _ in GROUPS if kind == "circle"],
+    }
+    player.js_on_change("value", CustomJS(args=callback_args, code=ANIMATE_JS))
+    magnification.js_on_change("value", CustomJS(args=callback_args, code=ANIMATE_JS))
+    # a new push redraws the frame the browser is on (the server does not follow a playing animation)
+    meta_source.js_on_change("data", CustomJS(args=callback_args, code=ANIMATE_JS))
+    controls = [*kit.as_panes([step_back, play, step_on, player, magnification]), toggle, about]
+    layout = kit.column([*kit.as_panes([fig]), kit.row(controls, sizing_mode="stretch_width")], sizing_mode="stretch_width")
+    return SideViewModels(parts, sources, frames_source, road_source, road_s_source, flags_source, geometry_source,
+                          jacobian_source, meta_source, box_source, time_label, fig, renderers, player, play, step_back,
+                          step_on, magnification, toggle, about, callback_args, layout)
+
+
 class SchematicView(pn.viewable.Viewer):
     """Animated, to-scale side view of the variant chosen by ``state.schematic_variant``.
 
@@ -78,109 +197,33 @@ class SchematicView(pn.viewable.Viewer):
         self.variant: str | None = None
         self._capacity = dict(glyph_capacity())
         self._pushes = 0
-
-        parts = self._parts = FigureParts()  # the sources share their selection policy, the renderers their row filter
-        self.sources = {group: parts.source(data) for group, data in pad_glyph_data(glyph_data(None), glyph_capacity()).items()}
-        self.frames_source = parts.source({"f": np.zeros(0, np.float32)})  # the frames' sent columns, row-major
-        self.road_source = parts.source({"h": np.zeros(0, np.float32)})  # the road profile (its own length)
-        # the drawing's road sample positions, and the axle each lies under (-1: none; there the road is u_i)
-        self.road_s_source = parts.source({"s": np.zeros(0, np.float32), "axle": np.zeros(0, np.int32)})
-        self.flags_source = parts.source({"g": np.zeros(0, np.float32)})  # its own source: another length
-        self.geometry_source = parts.source({"y0": np.zeros(0, np.float32)})
-        self.jacobian_source = parts.source(_sparse(np.zeros((0, 0))))
-        self.meta_source = parts.source({"ncol": [0], "nsent": [0], "nframe": [0], "nflag": [len(FLAG_COLUMNS)], "t0": [0.0],
-                                         "dt": [1.0 / FPS], "mode": [0], "x0": [0.0], "dx": [1.0], "v": [0.0], **_LOOKS})
-        self.box_source = parts.source({"x": [-6.7, 2.0], "y": [GROUND_DEPTH, TOP]})
-        self.time_label = Label(x=10, y=10, x_units="screen", y_units="screen", text="no result",
-                                text_font_size="12pt", text_color="#333333")
-        self.figure = self._make_figure()
-
-        # the frame slider is the animation's clock; the buttons run it in the browser (PLAY_JS), no server round trips
-        # a Bokeh model, not a Panel widget: the JS callbacks (CustomJS args) refer to it directly
-        self.player = Slider(start=0, end=1, value=0, step=1, title="", show_value=False, sizing_mode="stretch_width",
-                             margin=(12, 10, 5, 10))
-        # Bokeh buttons with their CustomJS set before any document holds them: Panel's js_on_click walks the
-        # whole document per call (~0.15 s a session each) and its registry of callbacks would keep a closed
-        # session's widgets alive
-        self.play = Button(label="▶ Play", width=90, button_type="primary", margin=(5, 5))
-        self.step_back = Button(label="◀", width=40, margin=(5, 2))  # one frame back
-        self.step_on = Button(label="▶|", width=40, margin=(5, 2))  # one frame on
-        play_args = {"slider": self.player, "play": self.play, "interval": PLAYER_INTERVAL_MS}
-        for button, step in ((self.play, 0), (self.step_back, -1), (self.step_on, 1)):
-            button.js_on_event("button_click", CustomJS(args={**play_args, "step": step}, code=PLAY_JS))
-        # Bokeh models too (the callbacks' args); the state follows the magnification both ways
-        self.magnification = Slider(start=0.5, end=50.0, step=0.5, value=state.magnification, title="magnification ×",
-                                    width=170, margin=(0, 10))
+        models = side_view_models()  # a copy of the process's prototype: every session's side view starts alike
+        for name, value in zip(models._fields, models):
+            setattr(self, name, value)
+        # the state follows the magnification and the A/B toggle, and they follow it
+        self.magnification.value = state.magnification
         self.magnification.on_change("value", lambda _attr, _old, new: setattr(state, "magnification", float(new)))
         state.param.watch(lambda e: setattr(self.magnification, "value", e.new), "magnification")
-        self.toggle = pn.widgets.RadioButtonGroup(label="Variant", options={"A": "A", "B": "B"}, value=state.schematic_variant,
-                                                  width=230, margin=(5, 5), color="primary", variant="outline")
-        self.about = pn.widgets.TooltipIcon(value="", margin=(12, 5))  # what the drawing shows, without taking a line
-
-        # the sources go to the callback as two lists, looped over in animate.js
-        self.callback_args = {
-            "player": self.player, "slider": self.magnification, "frames": self.frames_source, "flags": self.flags_source,
-            "geom": self.geometry_source, "jac": self.jacobian_source, "meta": self.meta_source, "label": self.time_label,
-            "road": self.road_source, "road_s": self.road_s_source,
-            "multi": [self.sources[g] for g, kind, _ in GROUPS if kind != "circle"],
-            "flat": [self.sources[g] for g, kind, _ in GROUPS if kind == "circle"],
-        }
-        self.player.js_on_change("value", CustomJS(args=self.callback_args, code=ANIMATE_JS))
-        self.magnification.js_on_change("value", CustomJS(args=self.callback_args, code=ANIMATE_JS))
-        # a new push redraws the frame the browser is on (the server does not follow a playing animation)
-        self.meta_source.js_on_change("data", CustomJS(args=self.callback_args, code=ANIMATE_JS))
-
-        self.toggle.param.watch(self._on_toggle, "value")
+        self.toggle.active = SIDES.index(state.schematic_variant)
+        self.kit = Kit()  # binds the toggle (its callback is dropped when the session closes)
+        when_closed(self.kit, "unbind")
+        self.kit.on_value(self.toggle, "active", self._on_toggle)
         self._refresh_after_plots = AfterChange(self.refresh)
         state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
-        self._layout = pn.Column(
-            pn.pane.Bokeh(self.figure, sizing_mode="stretch_width", height=_HEIGHT),
-            pn.Row(*(pn.pane.Bokeh(b) for b in (self.step_back, self.play, self.step_on)),
-                   pn.pane.Bokeh(self.player, sizing_mode="stretch_width"),
-                   pn.pane.Bokeh(self.magnification, width=170), self.toggle, self.about, sizing_mode="stretch_width"),
-            sizing_mode="stretch_width",
-        )
+        # in one pane, drawn as a Panel Column of the figure's pane and a Row of the controls' panes
+        self._layout = pn.pane.Bokeh(self.layout, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))
         self.refresh()
 
-    # -- figure --------------------------------------------------------------
-    def _make_figure(self):
-        # fitted in the browser, never sent back: BokehJS would send each new start and end, which the server never reads
-        x_range, y_range = DataRange1d(range_padding=0.02, syncable=False), DataRange1d(range_padding=0.02, syncable=False)
-        fig = figure(name="side view", height=_HEIGHT, sizing_mode="stretch_width", match_aspect=True, aspect_scale=1,
-                     x_range=x_range, y_range=y_range, tools="pan,wheel_zoom,reset", active_scroll=None,
-                     toolbar_location="right", title="", x_axis_label="−s: distance ahead of the front axle (m) → driving direction",
-                     y_axis_label="height (m)")
-        fig.toolbar.logo = None
-        fig.toolbar.autohide = True
-        add_png_export(fig)
-        fig.grid.grid_line_alpha = 0.25
-        # the ranges follow an invisible box (the drawing's extent), not the moving glyphs
-        share_parts(fig, self._parts)
-        box = add_glyph(fig, Scatter, self.box_source, x="x", y="y", alpha=0, size=0)
-        x_range.renderers = [box]
-        y_range.renderers = [box]
-        self.renderers = {}
-        for group, kind, style in GROUPS:
-            src = self.sources[group]
-            if kind == "patches":
-                self.renderers[group] = add_glyph(fig, Patches, src, xs="xs", ys="ys", **style)
-            elif kind == "multi_line":
-                self.renderers[group] = add_glyph(fig, MultiLine, src, xs="xs", ys="ys", **style)
-            else:
-                self.renderers[group] = add_glyph(fig, Circle, src, x="x", y="y", radius="r", **style)
-        fig.add_layout(self.time_label)
-        return fig
-
     # -- reactions -------------------------------------------------------------
-    def _on_toggle(self, event) -> None:
-        if self.state.schematic_variant != event.new:
-            self.state.schematic_variant = event.new
+    def _on_toggle(self, active: int | None) -> None:
+        if active is not None and self.state.schematic_variant != SIDES[active]:
+            self.state.schematic_variant = SIDES[active]
 
     def _on_state(self, *events) -> None:
         """One handler for result, variant and mode changes (one call per batch of them)."""
         changed = {e.name for e in events}
-        if self.toggle.value != self.state.schematic_variant:
-            self.toggle.value = self.state.schematic_variant
+        if self.toggle.active != SIDES.index(self.state.schematic_variant):
+            self.toggle.active = SIDES.index(self.state.schematic_variant)
         mode = mode_index(self.state.result, self.state.selected_mode, prefer=self._chosen_variant())
         if mode is not None and mode[0] != self._chosen_variant():
             if changed == {"schematic_variant"}:
@@ -208,7 +251,9 @@ class SchematicView(pn.viewable.Viewer):
         draw, frames = None, None
         if result is not None:
             order = tuple(result.order)
-            self.toggle.options = {f"A: {label_of(result, order[0])}": "A", f"B: {label_of(result, order[-1])}": "B"}
+            labels = [f"A: {label_of(result, order[0])}", f"B: {label_of(result, order[-1])}"]
+            if self.toggle.labels != labels:
+                self.toggle.labels = labels
             self.variant = self._chosen_variant()
             # a time response from the same solve (a slider its side does not read) and the same drawing: nothing to redraw
             solve = result.variants[self.variant].simulation
@@ -221,6 +266,7 @@ class SchematicView(pn.viewable.Viewer):
         self._push()
 
     _drawn = None  # what the frames shown were made from (see refresh)
+    _caption_shown = ""  # the (i) tooltip's text
 
     def _push(self) -> None:
         self._pushes += 1
@@ -272,7 +318,10 @@ class SchematicView(pn.viewable.Viewer):
             }
             self.time_label.text = frame_label(frames, k)
             self.figure.title.text = frames.title if frames is not None else "Side view (no result yet)"
-            self.about.value = self._caption(draw, frames).replace("**", "")  # a tooltip shows plain text
+            caption = self._caption(draw, frames).replace("**", "")  # a tooltip shows plain text
+            if caption != self._caption_shown:
+                self._caption_shown = caption
+                self.about.description = tooltip(caption)
 
     def _caption(self, draw: Drawing | None, frames: Frames | None) -> str:
         if draw is None:

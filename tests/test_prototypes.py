@@ -1,0 +1,98 @@
+"""dashboard.prototypes: a copy of built Bokeh models is what a second build makes, and shares nothing with it."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import pytest
+from bokeh.document import Document
+from bokeh.models import ColumnDataSource, Div, Line, Range1d
+
+from dashboard import fast_bokeh
+from dashboard.prototypes import copy_models, prototype
+from dashboard.views.style import FigureParts, add_glyph, empty_trace, make_figure
+
+pytestmark = pytest.mark.xdist_group("bokeh_patches")  # fast_bokeh's functions are process-wide
+
+
+def _sent(roots) -> str:
+    """The roots as a browser receives them, ids made positional."""
+    doc = Document()
+    for root in roots:
+        doc.add_root(root)
+    text = json.dumps(doc.to_json(deferred=False), sort_keys=True)
+    ids: dict[str, str] = {}
+    return re.sub(r"\bp\d{2,}\b", lambda m: ids.setdefault(m.group(0), f"#{len(ids)}"), text)
+
+
+def _build():
+    parts = FigureParts()
+    x_range = Range1d(0, 10)
+    figures = []
+    for title in ("one", "two"):
+        fig = make_figure(title, "y [m]", x_range=x_range, parts=parts)
+        source = empty_trace(parts)
+        source.data = {"x": np.arange(3.0), "y": np.array([0.0, 1.0, 0.5])}
+        add_glyph(fig, Line, source, x="x", y="y", line_color="#1f5fbf", name=f"line {title}")
+        figures.append(fig)
+    return {"parts": parts, "x_range": x_range, "figures": figures}
+
+
+def test_a_copy_is_sent_as_a_new_build_is_and_shares_no_model_with_the_prototype():
+    original = _build()
+    copied = copy_models(original)
+    originals = {m.id for fig in original["figures"] for m in fig.references()}
+    copies = {m.id for fig in copied["figures"] for m in fig.references()}
+    assert len(copies) == len(originals) > 40 and not copies & originals
+    # the references among the models are kept: both figures share the copy's x range and parts, not the prototype's
+    first, second = copied["figures"]
+    assert first.x_range is second.x_range is copied["x_range"] is not original["x_range"]
+    assert first.x_scale is second.x_scale is copied["parts"].scale("linear")
+    assert first.renderers[0].view.filter is copied["parts"].rows is not original["parts"].rows
+    assert first._figure_parts is copied["parts"]  # a glyph added to a copy uses the copy's parts
+    assert _sent(copied["figures"]) == _sent(_build()["figures"])
+
+
+def test_a_copy_changes_and_notifies_on_its_own():
+    original = _build()
+    copied = copy_models(original)
+    source = copied["figures"][0].renderers[0].data_source
+    before = original["figures"][0].renderers[0].data_source.data["y"].copy()
+    source.data["y"][0] = 7.0  # the arrays are the copy's own
+    assert np.array_equal(original["figures"][0].renderers[0].data_source.data["y"], before)
+    seen = []
+    copied["figures"][0].on_change("renderers", lambda attr, old, new: seen.append(len(new)))
+    copied["figures"][0].renderers.append(copied["figures"][1].renderers[0])  # Bokeh's list of the copy knows its owner
+    assert seen == [2] and len(original["figures"][0].renderers) == 1
+
+
+def test_only_a_model_that_nothing_shows_or_observes_is_copied():
+    shown = Div(text="x")
+    Document().add_root(shown)
+    with pytest.raises(ValueError, match="not a prototype"):
+        copy_models([shown])
+    observed = Div(text="x")
+    observed.on_change("text", lambda attr, old, new: None)
+    with pytest.raises(ValueError, match="not a prototype"):
+        copy_models({"div": observed})
+    with pytest.raises(TypeError, match="cannot copy"):
+        copy_models([object()])
+
+
+def test_a_prototype_is_built_once_and_copied_or_with_bokehs_own_functions_built_each_time():
+    builds = []
+
+    @prototype
+    def made():
+        builds.append(1)
+        return [ColumnDataSource(data={"x": [1, 2]})]
+
+    with fast_bokeh.installed(True):
+        first, second = made(), made()
+        assert len(builds) == 1 and first[0] is not second[0] and first[0].data == second[0].data
+    with fast_bokeh.installed(False):
+        made()
+        made()
+        assert len(builds) == 3
