@@ -13,12 +13,14 @@ from pathlib import Path
 
 import panel as pn
 from bokeh.models import Button, CustomJS
+from panel.io.state import set_curdoc
 
 if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
+from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
 from dashboard.kit import looks  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
@@ -181,27 +183,6 @@ class App:
         )
 
 
-class OfflineFast(pn.theme.Fast):
-    """Panel's Fast design without its Google web font (a classroom network may have no internet), and with its
-    per-component modifiers computed once."""
-
-    _resources = {key: value for key, value in pn.theme.Fast._resources.items() if key != "font"}
-    _modifier_cache: dict = {}
-
-    @classmethod
-    def _get_modifiers(cls, viewable, theme=None, isolated=True):
-        # Panel recomputes a component's modifiers on every property update and each time resolves the
-        # theme's CSS file names on disk (param.Filename): ~4 ms per update of the busy indicator or a
-        # caption, a quarter of a slider update's server time under load.  They depend only on the types
-        # (this design's themes have no custom CSS files) and on whether a server runs them.
-        served = bool(pn.state.curdoc is not None and pn.state.curdoc.session_context)
-        key = (type(viewable), type(theme) if isinstance(theme, pn.theme.Theme) else theme, isolated, served)
-        if key not in cls._modifier_cache:
-            cls._modifier_cache[key] = super()._get_modifiers(viewable, theme, isolated)
-        return tuple({k: list(v) if isinstance(v, list) else v for k, v in part.items()} for part in cls._modifier_cache[key])
-
-
-OfflineFast.__name__ = "Fast"  # Panel finds the design's bundled files by the class name
 
 
 def create_app(state: SessionState | None = None) -> pn.template.FastListTemplate:
@@ -213,10 +194,28 @@ def create_app(state: SessionState | None = None) -> pn.template.FastListTemplat
     return App(state, location=location, query=dict(pn.state.session_args) if served else None).template()
 
 
+def warm_process() -> None:
+    """Build one page into a scratch document and drop it: what every session reuses is then made (and frozen).
+
+    The prototypes, the default settings' solve, the compiled kernels and the memos; ~0.5 s once
+    per server process, before its first session (:func:`dashboard.sessions.prepare_process`).
+    """
+    from bokeh.document import Document
+
+    from dashboard.kit import forget
+
+    looks()  # the sidebar's look, read from Panel once per process, before any page is built
+    doc = Document()
+    with set_curdoc(doc):
+        page = App().template()
+        with doc.models.freeze():
+            page.server_doc(doc)
+    forget(doc, page)  # nothing of the scratch page stays in Panel's registries (and so, frozen, for good)
+
+
 def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     """Build this session's page into the server's current document (what ``panel serve`` runs)."""
-    prepare_process()
-    looks()  # the sidebar's look, read from Panel once per process, before any page is built
+    prepare_process(warm=warm_process)
     doc = pn.state.curdoc
     if doc is None:
         return create_app().servable(title=title)

@@ -32,7 +32,9 @@ from panel.models.layout import Card, Column as PanelColumn
 from panel.models.markup import HTML
 from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
 
-__all__ = ["Kit", "looks", "markdown_html", "busy"]
+from .design import OfflineFast
+
+__all__ = ["Kit", "looks", "markdown_html", "busy", "forget"]
 
 #: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
 _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
@@ -56,7 +58,7 @@ def _samples() -> dict[str, pn.viewable.Viewable]:
     }
 
 
-def _forget(doc, page) -> None:
+def forget(doc, page) -> None:
     """Drop what Panel's process-wide state registered for a scratch page (a session's is dropped on close)."""
     indicators = getattr(pn_state, "_indicators", [])
     if page.busy_indicator in indicators:
@@ -69,6 +71,12 @@ def _forget(doc, page) -> None:
             pn_state._fake_roots.remove(ref)
     for name in ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets"):
         getattr(pn_state, name, {}).pop(doc, None)
+    # outside a served session a page renders Panel's one process-wide notification area, which keeps the page's document
+    area = getattr(pn_state, "_notification", None)
+    if area is not None:
+        area._documents.pop(doc, None)
+        for ref in [ref for ref, (model, _) in area._models.items() if model.document is doc]:
+            del area._models[ref]
 
 
 @functools.cache
@@ -80,15 +88,13 @@ def looks() -> dict[str, dict]:
     """
     from bokeh.document import Document
 
-    from dashboard.app import OfflineFast  # the dashboard's design (imported here: the app imports this module)
-
     doc = Document()  # a scratch document: nothing made here may belong to (or keep) the session that asks first
     with set_curdoc(doc):
         samples = _samples()
         page = pn.template.FastListTemplate(sidebar=list(samples.values()), design=OfflineFast, theme_toggle=False)
         page.server_doc(doc)
     roots = {kind: next(iter(sample._models.values()))[0] for kind, sample in samples.items()}
-    _forget(doc, page)
+    forget(doc, page)
     out = {}
 
     def look(model) -> dict:

@@ -34,7 +34,7 @@ import logging
 import struct
 import threading
 import weakref
-from typing import Any
+from typing import Any, Callable
 
 from bokeh.settings import settings as bokeh_settings
 from panel.io.state import state as pn_state
@@ -280,9 +280,12 @@ def when_closed(owner, method: str) -> None:
 _PREPARED = False
 
 
-def prepare_process() -> None:
+def prepare_process(warm: Callable[[], None] | None = None) -> None:
     """Once per server process, before its first session: what makes every later session cheaper.
 
+    - ``warm()``, when given, builds what every session reuses (the app passes one page
+      built into a scratch document and dropped: the prototypes, the shared default solve,
+      the compiled kernels, the memos), so that it is frozen with the rest below.
     - A session allocates ~10^5 objects, enough to start full collections that
       re-scan every imported module's objects (numba, scipy, bokeh: 0.1-0.2 s each);
       frozen (``gc.freeze``), those are never scanned again.  Only objects alive now
@@ -310,5 +313,7 @@ def prepare_process() -> None:
     websockets_without_delay()
     websocket_messages_in_one_write()
     busy.install()
+    if warm is not None:
+        warm()
     gc.collect()
     gc.freeze()

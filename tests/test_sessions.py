@@ -276,3 +276,44 @@ def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
         assert not np.array_equal(np.asarray(mirror.data["y"]), before), "the new trace never arrived"
     finally:
         client.close()
+
+
+def test_warming_the_process_builds_what_sessions_reuse_and_keeps_nothing_of_its_page(monkeypatch):
+    """dashboard.app.warm_process builds one page in a scratch document: the default solve is then shared,
+    and the page itself (its document, its state, Panel's registry entries) is gone, as it must be before the
+    process freezes what is alive (gc.freeze: never collected)."""
+    import bokeh.document
+    import panel as pn
+    from bokeh.document import Document
+    from panel.io.state import state as pn_state
+
+    import dashboard.app as app
+    from dashboard.shared_solves import shared_solves, solve_key
+
+    documents, states = [], []
+
+    class Recorded(Document):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            documents.append(weakref.ref(self))
+
+    def recorded_state(*args, **kwargs):
+        state = create_state(*args, **kwargs)
+        states.append(weakref.ref(state))
+        return state
+
+    create_state = app.create_state
+    monkeypatch.setattr(bokeh.document, "Document", Recorded)
+    monkeypatch.setattr(app, "create_state", recorded_state)
+    monkeypatch.setattr(pn.config, "notifications", True)  # as served: the page shows Panel's notification area
+    names = ("_views", "_indicators", "_fake_roots", "_stylesheets", "_locations", "_templates", "_notifications")
+    before = {name: len(getattr(pn_state, name, ())) for name in names}
+    shared_solves.clear()
+    app.warm_process()
+    gc.collect()
+    assert len(states) == 1 and states[0]() is None, "the scratch page's state is still alive"
+    assert documents and all(ref() is None for ref in documents), "the scratch document is still alive"
+    assert {name: len(getattr(pn_state, name, ())) for name in names} == before
+    hits = shared_solves.hits
+    session = create_state()
+    assert shared_solves.hits == hits + 1 and solve_key(session) in shared_solves._results  # the default solve, made once
