@@ -183,8 +183,6 @@ class App:
         )
 
 
-
-
 def create_app(state: SessionState | None = None) -> pn.template.FastListTemplate:
     """The factory every browser session calls: its own state, views and link to the page URL."""
     served = pn.state.curdoc is not None and pn.state.curdoc.session_context

@@ -177,11 +177,20 @@ def _makes_model_default(descriptor: PropertyDescriptor, cls: type[HasProps]) ->
     return makes
 
 
+def _unthemed_entry(descriptor: PropertyDescriptor, cls: type[HasProps]) -> Any:
+    """The memo's entry of the unthemed default (a value, ``_Fresh`` or ``_Copied``; computed first if need be),
+    or the default itself when the memo does not keep it (made now)."""
+    key = (cls, descriptor.name, False)
+    entry = descriptor.property.__dict__.get("_fast_bokeh_defaults", {}).get(key, _NOT_READ)
+    if entry is _NOT_READ:
+        value = descriptor.property.themed_default(cls, descriptor.name, None)
+        entry = descriptor.property.__dict__["_fast_bokeh_defaults"].get(key, value)
+    return entry
+
+
 def _default_to_compare(descriptor: PropertyDescriptor, cls: type[HasProps]) -> Any:
     """The unthemed default of a property, to compare a given value with: the memo's own (compared, never changed)."""
-    entry = descriptor.property.__dict__.get("_fast_bokeh_defaults", {}).get((cls, descriptor.name, False), _NOT_READ)
-    if entry is _NOT_READ:
-        return descriptor.property.themed_default(cls, descriptor.name, None)  # computed and memoized now
+    entry = _unthemed_entry(descriptor, cls)
     kind = type(entry)
     if kind is _Copied:
         return entry.value
@@ -248,7 +257,7 @@ class _UnstableDefaults(NamedTuple):
     """A class's properties whose default is a new object for each model (Bokeh makes them all in __init__)."""
 
     eager: tuple[tuple[str, PropertyDescriptor], ...]  #: made in __init__ as Bokeh makes them (a model, ...)
-    lazy: frozenset[str]  #: a plain empty container, made when first read (~5 a model, ~30 us: nothing observes it before)
+    lazy: frozenset[str]  #: an empty Bokeh container, made when first read (~5 a model, ~30 us: nothing observes it before)
 
 
 _UNSTABLE_DEFAULTS: dict[type[HasProps], _UnstableDefaults] = {}
@@ -271,8 +280,7 @@ def _is_fresh_container(descriptor: PropertyDescriptor, cls: type[HasProps]) -> 
     Only Bokeh's containers (``PropertyValueList``...): the serializer leaves an unchanged one out, but sends a
     plain list default (``Selection.indices``) made in ``__init__``.
     """
-    descriptor.property.themed_default(cls, descriptor.name, None)  # memoized now
-    entry = descriptor.property.__dict__["_fast_bokeh_defaults"].get((cls, descriptor.name, False))
+    entry = _unthemed_entry(descriptor, cls)
     return type(entry) is _Fresh and issubclass(entry.kind, PropertyValueContainer)
 
 
