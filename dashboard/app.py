@@ -13,7 +13,6 @@ from pathlib import Path
 
 import panel as pn
 from bokeh.models import Button, CustomJS
-from panel.io.state import set_curdoc
 
 if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -21,7 +20,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
-from dashboard.kit import looks  # noqa: E402
+from dashboard.kit import looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
@@ -198,17 +197,9 @@ def warm_process() -> None:
     The prototypes, the default settings' solve, the compiled kernels and the memos; ~0.5 s once
     per server process, before its first session (:func:`dashboard.sessions.prepare_process`).
     """
-    from bokeh.document import Document
-
-    from dashboard.kit import forget
-
     looks()  # the sidebar's look, read from Panel once per process, before any page is built
-    doc = Document()
-    with set_curdoc(doc):
-        page = App().template()
-        with doc.models.freeze():
-            page.server_doc(doc)
-    forget(doc, page)  # nothing of the scratch page stays in Panel's registries (and so, frozen, for good)
+    with scratch_page(lambda: App().template()):
+        pass  # nothing of it stays in Panel's registries (and so, frozen, for good)
 
 
 def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:

@@ -34,7 +34,7 @@ from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, Tooltip
 
 from .design import OfflineFast
 
-__all__ = ["Kit", "looks", "markdown_html", "busy", "forget"]
+__all__ = ["Kit", "looks", "markdown_html", "busy", "forget", "scratch_page"]
 
 #: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
 _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
@@ -79,6 +79,23 @@ def forget(doc, page) -> None:
             del area._models[ref]
 
 
+@contextmanager
+def scratch_page(make: Callable[[], "pn.template.BaseTemplate"]):
+    """``with scratch_page(make) as page``: the page ``make()`` returns, rendered into a scratch document, then
+    forgotten (:func:`forget`): nothing of it may belong to, or keep, the session that asked."""
+    from bokeh.document import Document
+
+    doc = Document()
+    with set_curdoc(doc):
+        page = make()
+        with doc.models.freeze():  # one walk of the page's models, not one per root
+            page.server_doc(doc)
+    try:
+        yield page
+    finally:
+        forget(doc, page)
+
+
 @functools.cache
 def looks() -> dict[str, dict]:
     """Per kind, the drawing properties Panel's design (the dashboard's) gives its Bokeh model.
@@ -86,15 +103,14 @@ def looks() -> dict[str, dict]:
     Style sheets are kept as text (inline CSS) or ``("url", url)``.  The card's
     header row and title are the kinds ``"card_header"`` and ``"card_title"``.
     """
-    from bokeh.document import Document
+    samples: dict[str, pn.viewable.Viewable] = {}
 
-    doc = Document()  # a scratch document: nothing made here may belong to (or keep) the session that asks first
-    with set_curdoc(doc):
-        samples = _samples()
-        page = pn.template.FastListTemplate(sidebar=list(samples.values()), design=OfflineFast, theme_toggle=False)
-        page.server_doc(doc)
-    roots = {kind: next(iter(sample._models.values()))[0] for kind, sample in samples.items()}
-    forget(doc, page)
+    def page():
+        samples.update(_samples())  # made with the scratch document current
+        return pn.template.FastListTemplate(sidebar=list(samples.values()), design=OfflineFast, theme_toggle=False)
+
+    with scratch_page(page):
+        roots = {kind: next(iter(sample._models.values()))[0] for kind, sample in samples.items()}
     out = {}
 
     def look(model) -> dict:

@@ -118,5 +118,4 @@ def prototype(build: Callable[[], T]) -> Callable[[], T]:
             return build()
         return copy_models(made())
 
-    copied.prototype = made
     return copied

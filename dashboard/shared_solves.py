@@ -38,8 +38,7 @@ class SharedSolves:
         self.size = size
         self._results: OrderedDict = OrderedDict()
         self._lock = threading.Lock()
-        self.hits = 0
-        self.misses = 0
+        self.hits = 0  #: solves looked up instead of repeated
 
     def solve(self, key: Hashable | None, solve: Callable[[], object]):
         """The result of ``solve()`` for ``key``: shared when solved before (``ValueError`` and the like propagate)."""
@@ -55,7 +54,6 @@ class SharedSolves:
         result.compute_ms = 1e3 * (time.perf_counter() - started)
         if key is not None:
             with self._lock:
-                self.misses += 1
                 self._results[key] = result
                 while len(self._results) > self.size:
                     self._results.popitem(last=False)
