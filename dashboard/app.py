@@ -20,7 +20,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
-from dashboard.kit import looks, scratch_page  # noqa: E402
+from dashboard.kit import Kit, looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
@@ -94,7 +94,15 @@ class App:
     def __init__(self, state: SessionState | None = None, location=None, query: dict | None = None):
         self.state = state if state is not None else create_state()
         s = self.state
-        self.controls = Controls(state=s)
+        # a Bokeh button with its CustomJS set now (see SchematicView: Panel's js_on_click is slow and keeps sessions alive)
+        kit = Kit()
+        self.copy_link = Button(label="Copy link to this configuration", button_type="primary", sizing_mode="stretch_width",
+                                margin=(5, 10))
+        self.copy_link.js_on_event("button_click", CustomJS(args={"button": self.copy_link, "label": self.copy_link.label},
+                                                            code=COPY_LINK_JS))
+        # the whole sidebar is one pane: a Panel root costs ~3 ms of every new session
+        about = kit.markdown(ABOUT, styles={"font-size": "9pt", "padding": "0"}, margin=(0, 10))  # where it was as a page root
+        self.controls = Controls(state=s, header=[about, *kit.as_panes([self.copy_link])])
         self.schematic = SchematicView(state=s)
         self._views: dict[str, object] = {}
         self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
@@ -103,11 +111,6 @@ class App:
         self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
                             dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
-        # a Bokeh button with its CustomJS set now (see SchematicView: Panel's js_on_click is slow and keeps sessions alive)
-        self.copy_link = Button(label="Copy link to this configuration", button_type="primary", sizing_mode="stretch_width",
-                                margin=(5, 10))
-        self.copy_link.js_on_event("button_click", CustomJS(args={"button": self.copy_link, "label": self.copy_link.label},
-                                                            code=COPY_LINK_JS))
         self.link = LinkSync(s, self.tabs, [key for key, _, _ in TABS], location, query or {})
         self._tab_changed()
 
@@ -160,8 +163,7 @@ class App:
         return pn.Column(top, self.tabs, sizing_mode="stretch_width")
 
     def sidebar(self) -> list:
-        return [pn.pane.Markdown(ABOUT, styles={"font-size": "9pt"}), pn.pane.Bokeh(self.copy_link, sizing_mode="stretch_width"),
-                self.controls]
+        return [self.controls]  # the about text, the copy-link button and the cards
 
     def panel(self) -> pn.viewable.Viewable:
         """The whole dashboard as one layout (sidebar beside the main column), e.g. inline in Jupyter."""

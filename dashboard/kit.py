@@ -33,6 +33,7 @@ from panel.models.markup import HTML
 from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
 
 from .design import OfflineFast
+from .prototypes import COPYABLE
 
 __all__ = ["Kit", "looks", "markdown_html", "busy", "forget", "scratch_page"]
 
@@ -228,11 +229,8 @@ class Kit:
             props["tooltip"] = tooltip(description)
         return RadioButtonGroup(**self._props("toggle", dict(labels=list(labels), active=active, **props)))
 
-    def button(self, label: str, on_click: Callable[[], None], button_type: str = "default", **props) -> Button:
-        button = Button(**self._props("button", dict(label=label, button_type=button_type, **props)))
-        button.on_event("button_click", lambda _event: self.run(on_click))
-        self._bound.append(button)
-        return button
+    def button(self, label: str, button_type: str = "default", **props) -> Button:
+        return Button(**self._props("button", dict(label=label, button_type=button_type, **props)))
 
     def int_input(self, title: str, value: int, description: str | None = None, **props) -> Spinner:
         if description:
@@ -328,3 +326,11 @@ class Kit:
 
         model.on_change(attr, changed)
         self._bound.append(model)
+
+    def on_click(self, button: Button, fn: Callable[[], None]) -> None:
+        """Call ``fn()`` when ``button`` is clicked, as Panel runs a button's callback (:meth:`run`)."""
+        button.on_event("button_click", lambda _event: self.run(fn))
+        self._bound.append(button)
+
+
+COPYABLE.add(Kit)  # a prototype's copy (dashboard.controls.sidebar_models) has its own style-sheet models

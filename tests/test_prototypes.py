@@ -96,3 +96,38 @@ def test_a_prototype_is_built_once_and_copied_or_with_bokehs_own_functions_built
         made()
         made()
         assert len(builds) == 3
+
+
+def test_each_sessions_sidebar_is_a_copy_bound_to_its_own_state():
+    """The sidebar is copied from one prototype; each copy's widgets drive, and show, their own session's state only."""
+    from dashboard.controls import Controls
+    from dashboard.state import COMPARISONS, create_state
+
+    with fast_bokeh.installed(True):
+        first, second = Controls(state=create_state()), Controls(state=create_state(speed=12.0, road_seed=7, model_b="nonlinear"))
+    ids = [{m.id for m in c.root.references()} for c in (first, second)]
+    assert len(ids[0]) > 100 and not ids[0] & ids[1]
+    # a session's state that is not the defaults is what its copy shows
+    speed = second.cards["Road and bump"].children[2].children[0]
+    assert speed.title.startswith("speed") and speed.value == 12.0 and second.road_seed_box.value == 7
+    model_b = second.cards["Compare"].children[2].children[1].children[0]
+    assert model_b.labels[model_b.active] == "nonlinear"
+    # a widget of one copy drives its own state, not the other's (nor the prototype's)
+    first.widgets["k_Ls"].value = 7.5e5
+    assert first.state.values["k_Ls"] == 7.5e5 and second.state.values["k_Ls"] != 7.5e5
+    second.click(second.reset)
+    assert second.state.speed == second.state.param.speed.default and first.state.values["k_Ls"] == 7.5e5
+    defaults = tuple(first.state.param[p].default for p in ("variant_a", "model_a", "variant_b", "model_b"))
+    name = next(name for name, sides in COMPARISONS.items() if sides != defaults)
+    first.click(first.comparison_buttons[name])
+    assert (first.state.variant_a, first.state.model_a, first.state.variant_b, first.state.model_b) == COMPARISONS[name]
+    assert (second.state.variant_a, second.state.model_a, second.state.variant_b, second.state.model_b) == defaults
+    # a closed card is filled when first opened, with sliders bound to its session's state
+    card = first.open("Masses and inertias")
+    slider = next(m for m in card.references() if getattr(m, "title", "").startswith("m_ch"))
+    assert slider is first.widgets["m_ch"]
+    slider.value = 6000.0
+    assert first.state.values["m_ch"] == 6000.0 and second.state.values["m_ch"] != 6000.0
+    # and the state's changes are shown by its own copy only
+    second.state.speed = 3.0
+    assert speed.value == 3.0 and first.cards["Road and bump"].children[2].children[0].value != 3.0
