@@ -18,6 +18,8 @@ Phases (numbers are the server process tree's, via psutil):
 2. session cost and memory: ``--more`` sessions opened one by one and closed;
    server CPU (user + system) per session, and the RSS growth over them after
    the server destroyed them (a leak shows as MB kept per closed session).
+   The machine's own speed is timed just before and after (:func:`reference_ms`), so that a
+   slow hour of this VM shows as such and not as slower code.
 3. load: ``--sessions`` sessions open at once, each moving the "speed" slider
    once per second for ``--duration`` s; latency = from sending the change to
    receiving the new data of the "A z_ch" time trace; p50 / p95.
@@ -65,6 +67,9 @@ APP = ROOT / "dashboard" / "app.py"
 GOAL_GROWTH_MB = 30.0
 GOAL_SESSION_CPU_S = 0.3
 GOAL_P95_MS = 500.0
+#: reference_ms() on this VM in one of its faster hours (2026-12-18, 19:00 UTC): the speed verdicts are the raw ones; a slower hour
+#: shows as a ratio above 1 next to them.
+REFERENCE_NOMINAL_MS = 97.0
 
 SLIDER_TITLE = "speed v [m/s]"  # Controls' speed slider (state.speed)
 TRACE = "A z_ch"  # a time-response renderer: its data source gets the new result
@@ -402,6 +407,32 @@ async def load(server: PanelServer, n: int, duration: float, open_concurrency: i
             "models": sessions[0].models if sessions else 0}
 
 
+def reference_ms(repeats: int = 5) -> float:
+    """How fast this machine runs now: CPU ms of a fixed workload like a session's, the fastest of ``repeats``.
+
+    50 Bokeh widgets and a figure are made, put in a document and serialized, in
+    this (the client's) process while the server idles.  This 2-core VM runs the
+    same code up to twice as slowly in some hours; the ratio of this figure to
+    :data:`REFERENCE_NOMINAL_MS` tells such an hour from slower code.
+    """
+    from bokeh.document import Document
+    from bokeh.models import Column, Div, Slider
+    from bokeh.plotting import figure
+
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.process_time()
+        doc = Document()
+        widgets = [Slider(title=f"s{i}", start=0, end=10, value=i % 10, step=0.1) for i in range(30)]
+        texts = [Div(text=f"<b>{i}</b>") for i in range(20)]
+        fig = figure(height=200, title="reference")
+        fig.line(list(range(100)), [i * 0.5 for i in range(100)])
+        doc.add_root(Column(children=[*widgets, *texts, fig]))
+        json.dumps(doc.to_json(deferred=False), default=str)
+        best = min(best, time.process_time() - t0)
+    return 1e3 * best
+
+
 def pct(values: list[float], q: float) -> float:
     if not values:
         return float("nan")
@@ -432,7 +463,9 @@ async def run(args) -> int:
               f"({warm[0].models if warm else 0} models each), destroyed and settled after {waited:.0f} s: "
               f"RSS {rss_warm:.0f} MB")
 
+        reference_before = reference_ms()
         cpu, wall, steps = await one_by_one(server, args.more)
+        reference_after = reference_ms()
         waited, rss_more = await wait_destroyed(server)
         growth = rss_more - rss_warm
         per = growth / max(args.more, 1)
@@ -450,6 +483,11 @@ async def run(args) -> int:
               f"{res['sent']} slider changes in {res['elapsed']:.0f} s, {len(lat)} answered, {res['lost']} unanswered; "
               f"server CPU {res['cpu'] / res['elapsed']:.2f} cores; closed and destroyed after {waited:.0f} s: "
               f"RSS {rss_load:.0f} MB")
+
+        speed = 0.5 * (reference_before + reference_after) / REFERENCE_NOMINAL_MS  # > 1: a slower hour than the nominal
+        print(f"machine speed: the reference workload took {reference_before:.0f} ms before the sessions and "
+              f"{reference_after:.0f} ms after ({REFERENCE_NOMINAL_MS:.0f} ms nominal): this hour runs {speed:.2f}x the "
+              f"nominal time; per session at the nominal speed: {mean_cpu / speed:.2f} s")
 
         rows = [
             ("memory kept per closed session", f"{per:.2f} MB ({growth:+.0f} MB over {args.more})",
