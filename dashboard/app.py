@@ -20,7 +20,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
-from dashboard.kit import Kit, looks, scratch_page  # noqa: E402
+from dashboard.kit import Kit, Message, looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
@@ -105,9 +105,11 @@ class App:
         self.controls = Controls(state=s, header=[about, *kit.as_panes([self.copy_link])])
         self.schematic = SchematicView(state=s)
         self._views: dict[str, object] = {}
-        self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
-        self.error = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width", margin=(0, 10))
+        self.error = Message(kit.alert("", visible=False, sizing_mode="stretch_width", margin=(0, 10)))
         s.param.watch(self._show_error, "error")
+        # a tab's slot gets its view when first shown (a tab's own object replaced in the page left BokehJS's hidden
+        # tab over the shown one: the slot's content is replaced instead)
+        self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
         self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
                             dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
@@ -159,8 +161,12 @@ class App:
     # -- layout -----------------------------------------------------------------
     def main(self) -> pn.Column:
         """The main column: the messages and the side view stay on top while the tabs scroll."""
-        top = pn.Column(self.error, self.schematic, sizing_mode="stretch_width", styles=STICKY, margin=0)
-        return pn.Column(top, self.tabs, sizing_mode="stretch_width")
+        # one pane, drawn as Panel's Column of the message and the side view's pane
+        kit = Kit()
+        top = kit.column([self.error.model, *kit.as_panes([self.schematic.layout])], sizing_mode="stretch_width", styles=STICKY,
+                         margin=0)
+        return pn.Column(pn.pane.Bokeh(top, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets)), self.tabs,
+                         sizing_mode="stretch_width")
 
     def sidebar(self) -> list:
         return [self.controls]  # the about text, the copy-link button and the cards

@@ -35,7 +35,7 @@ from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, Tooltip
 from .design import OfflineFast
 from .prototypes import COPYABLE
 
-__all__ = ["Kit", "looks", "markdown_html", "busy", "forget", "scratch_page"]
+__all__ = ["Kit", "Message", "looks", "markdown_html", "busy", "forget", "scratch_page"]
 
 #: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
 _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
@@ -50,6 +50,7 @@ def _samples() -> dict[str, pn.viewable.Viewable]:
         "button": pn.widgets.Button(label="x", sizing_mode="stretch_width"),
         "int_input": pn.widgets.IntInput(label="x", value=1),
         "markdown": pn.pane.Markdown("x"),
+        "alert": pn.pane.Alert("x", alert_type="danger"),
         "row": pn.Row(sizing_mode="stretch_width"),
         "column": pn.Column(sizing_mode="stretch_width"),
         "tooltip_icon": pn.widgets.TooltipIcon(value="x"),
@@ -133,10 +134,37 @@ def looks() -> dict[str, dict]:
     return out
 
 
-@functools.cache
+@functools.lru_cache(maxsize=512)  # bounded: a message's text can differ each time
 def markdown_html(text: str) -> str:
     """Markdown as the (escaped) text of Panel's HTML model, as a Markdown pane renders it."""
     return pn.pane.Markdown(text)._transform_object(text)["object"]
+
+
+class Message:
+    """A Markdown model shown by its text, as a Markdown pane is: ``object`` (the Markdown) and ``visible``."""
+
+    def __init__(self, model: HTML, text: str = ""):
+        self.model = model
+        self._text = None
+        self.object = text
+
+    @property
+    def object(self) -> str:
+        return self._text
+
+    @object.setter
+    def object(self, text: str) -> None:
+        if text != self._text:
+            self._text = text
+            self.model.text = markdown_html(text)
+
+    @property
+    def visible(self) -> bool:
+        return self.model.visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self.model.visible = value
 
 
 @functools.cache
@@ -239,6 +267,10 @@ class Kit:
 
     def markdown(self, text: str, **props) -> HTML:
         return HTML(**self._props("markdown", dict(text=markdown_html(text), **props)))
+
+    def alert(self, text: str, **props) -> HTML:
+        """Markdown in a red box, as Panel's ``Alert(alert_type="danger")`` draws it."""
+        return HTML(**self._props("alert", dict(text=markdown_html(text), **props)))
 
     def help_icon(self, text: str, **props) -> TooltipIcon:
         """An (i) icon whose tooltip is ``text``, as Panel's ``TooltipIcon`` widget."""

@@ -182,7 +182,8 @@ class TimeResponseView(TabView):
             )
 
     def __panel__(self):
-        grid = Kit().grid(self.figures, ncols=2, sizing_mode="stretch_width")
-        # the pane gives its model its own sheets: Panel's GridBox sheet goes in as the pane's
-        pane = pn.pane.Bokeh(grid, sizing_mode="stretch_width", stylesheets=list(pn.GridBox._stylesheets))
-        return pn.Column(self.caption, pane, sizing_mode="stretch_width")
+        kit = Kit()
+        grid = kit.grid(self.figures, ncols=2, sizing_mode="stretch_width", stylesheets=list(pn.GridBox._stylesheets))
+        # one pane, drawn as Panel's Column of the caption's pane and the grid's
+        return pn.pane.Bokeh(kit.column([*kit.as_panes([self.caption.div]), grid], sizing_mode="stretch_width"),
+                             sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))

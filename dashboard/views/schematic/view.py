@@ -211,7 +211,7 @@ class SchematicView(pn.viewable.Viewer):
         self._refresh_after_plots = AfterChange(self.refresh)
         state.param.watch(self._on_state, ["result", "schematic_variant", "selected_mode"])
         # in one pane, drawn as a Panel Column of the figure's pane and a Row of the controls' panes
-        self._layout = pn.pane.Bokeh(self.layout, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))
+        self._layout = None  # the pane, made when shown on its own (the app shows self.layout in its own pane)
         self.refresh()
 
     # -- reactions -------------------------------------------------------------
@@ -361,4 +361,6 @@ class SchematicView(pn.viewable.Viewer):
         return total
 
     def __panel__(self):
+        if self._layout is None:
+            self._layout = pn.pane.Bokeh(self.layout, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))
         return self._layout
