@@ -47,7 +47,9 @@ prepared once per property and value, and without notifying (nothing can observe
 of a model under construction: it has no document and no callbacks yet). The documents and
 messages are the same:
 ``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
-without it and compares. :func:`uninstall` restores Bokeh's own functions.
+without it and compares. :func:`uninstall` restores Bokeh's own functions. What is sent (the
+properties picked, the values encoded, the refs) is :mod:`dashboard.fast_wire`'s part; it also
+encodes plain values directly.
 """
 
 from __future__ import annotations
@@ -60,18 +62,16 @@ from typing import Any, Callable, Iterator, NamedTuple
 
 from bokeh.core.has_props import HasProps
 from bokeh.core.property.bases import Property
-from bokeh.core.property.dataspec import DataSpec
-from bokeh.core.property.descriptors import PropertyDescriptor, UnsetValueError
-from bokeh.core.property.nothing import Nothing
-from bokeh.core.property.primitive import String
+from bokeh.core.property.descriptors import PropertyDescriptor
 from bokeh.core.property.singletons import Intrinsic, Undefined
 from bokeh.core.property.vectorization import Field, Value
 from bokeh.core.property.wrappers import PropertyValueContainer, PropertyValueDict, PropertyValueList, PropertyValueSet
-from bokeh.core.serialization import Serializer
 from bokeh.model import Model
 from bokeh.model import model as bokeh_model_module, util as bokeh_model_util
 from bokeh.settings import settings as bokeh_settings
 from bokeh.util.dataclasses import Unspecified, entries, is_dataclass
+
+from . import fast_wire
 
 __all__ = ["install", "installed", "is_installed", "uninstall"]
 
@@ -82,11 +82,8 @@ _ORIGINAL: dict[str, Any] = {
     "has_unstable_default": PropertyDescriptor.has_unstable_default,
     "descriptor_set": PropertyDescriptor.__set__,
     "hasprops_init": HasProps.__init__,
-    "query_properties_with_values": HasProps.query_properties_with_values,
     "themed_values": HasProps.themed_values,
-    "ref": Model.__dict__["ref"],
-    "dataspec_to_serializable": DataSpec.__dict__["to_serializable"],
-    **{f"serializer.{name}": Serializer.__dict__[name] for name in ("__init__", "has_ref", "add_ref", "get_ref")},
+    **fast_wire.ORIGINAL,
     **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
                                                                     "visit_value_and_its_immediate_references")},
 }
@@ -304,111 +301,10 @@ def _hasprops_init(self: HasProps, **properties: Any) -> None:
     values["_initialized"] = True
 
 
-@functools.cache
-def _required(cls: type[HasProps]) -> frozenset[str]:
-    """The properties of ``cls`` without a default: reading one that is unset raises, as it must."""
-    return frozenset(name for name, prop in cls.properties(_with_props=True).items() if prop._default is Undefined)
-
-
-def _query_properties_with_values(self: HasProps, query: Callable[[PropertyDescriptor[Any]], bool], *,
-                                  include_defaults: bool = True, include_undefined: bool = False) -> dict[str, Any]:
-    if include_defaults:
-        return _ORIGINAL["query_properties_with_values"](self, query, include_defaults=True,
-                                                        include_undefined=include_undefined)
-    # Bokeh's loop with its final filter moved ahead of the read: a property never set, never given
-    # an unstable default and not themed is skipped without computing its default (a property
-    # without a default is still read, so that an unset one raises as in Bokeh)
-    selected = self._property_values.keys() | self._unstable_default_values.keys()
-    themed_values = self.themed_values()
-    themed_keys = set(themed_values) if themed_values is not None else set()
-    selected |= themed_keys
-    required = _required(type(self))
-    result: dict[str, Any] = {}
-    for key in self.properties(_with_props=True):
-        if key not in selected and key not in required:
-            continue
-        descriptor = self.lookup(key)
-        if not query(descriptor):
-            continue
-        try:
-            value = descriptor.get_value(self)
-        except UnsetValueError:
-            if not include_undefined:
-                raise
-            value = Undefined
-        else:
-            if key not in selected:
-                continue
-            if key not in themed_keys and isinstance(value, PropertyValueContainer) \
-                    and key in self._unstable_default_values:
-                continue
-        result[key] = value
-    return result
-
-
 def _themed_values(self: HasProps) -> dict[str, Any] | None:
     # Bokeh's getattr(self, "__themed_values__", None) raises and catches two AttributeErrors
     # (through HasProps.__getattr__) for every unthemed model, at every default read
     return self.__dict__.get("__themed_values__")
-
-
-def _ref(self: Model) -> dict[str, Any]:
-    # Bokeh makes a new {"id": ...} for every read: each message it sends reads the ref of every model the
-    # browser already has (Serializer(references=...)), ~850 here, about a tenth of a slider update's CPU.
-    # A model's id never changes, and neither Bokeh nor Panel changes a ref it was given.
-    ref = self.__dict__.get("_fast_bokeh_ref")
-    if ref is None or ref["id"] != self._id:
-        ref = self.__dict__["_fast_bokeh_ref"] = {"id": self._id}
-    return ref
-
-
-def _dataspec_to_serializable(self: DataSpec, obj: HasProps, name: str, val: Any) -> Any:
-    # Bokeh's own, with its value type "without strings" made once per property instead of for every
-    # value of every model it serializes (~300 property objects built per page)
-    memo = self.__dict__.get("_fast_bokeh_value_type")
-    if memo is None or memo[0] is not self.value_type:
-        memo = self.__dict__["_fast_bokeh_value_type"] = (self.value_type, self.value_type.replace(String, Nothing()))
-    try:
-        memo[1].validate(val, False)
-        return Value(val)
-    except ValueError:
-        pass
-    if isinstance(val, str):
-        return Field(val)
-    return val
-
-
-# Bokeh's Serializer starts every message with {id(model): model.ref} of every model the browser
-# already has (references=doc.models.synced_references, ~850 here): a tenth of a slider update's
-# CPU for messages that encode a few dozen models.  These look a model up in that set when it is
-# met instead; a ref added while encoding (a new model) is kept as in Bokeh.
-def _serializer_init(self: Serializer, *, references=frozenset(), deferred: bool = True, check_circular: bool = False) -> None:
-    self._known = references if isinstance(references, (set, frozenset)) else set(references)
-    self._references = {}
-    self._deferred = deferred
-    self._check_circular = check_circular
-    self._circular = {}
-    self._buffers = []
-
-
-def _serializer_get_ref(self: Serializer, obj: Any) -> dict[str, Any] | None:
-    ref = self._references.get(id(obj))
-    if ref is None and isinstance(obj, Model) and obj in self._known:
-        return obj.ref
-    return ref
-
-
-def _serializer_has_ref(self: Serializer, obj: Any) -> bool:
-    return _serializer_get_ref(self, obj) is not None
-
-
-def _serializer_add_ref(self: Serializer, obj: Any, ref: dict[str, Any]) -> None:
-    assert not _serializer_has_ref(self, obj)
-    self._references[id(obj)] = ref
-
-
-_SERIALIZER = {"__init__": _serializer_init, "has_ref": _serializer_has_ref, "add_ref": _serializer_add_ref,
-               "get_ref": _serializer_get_ref}
 
 
 # Bokeh walks a model graph (Model.references: select, Document.add_root, the models' recompute) by reading
@@ -542,12 +438,8 @@ def install() -> None:
     PropertyDescriptor.has_unstable_default = _has_unstable_default
     PropertyDescriptor.__set__ = _descriptor_set
     HasProps.__init__ = _hasprops_init
-    HasProps.query_properties_with_values = _query_properties_with_values
     HasProps.themed_values = _themed_values
-    Model.ref = property(_ref)
-    DataSpec.to_serializable = _dataspec_to_serializable
-    for name, fn in _SERIALIZER.items():
-        setattr(Serializer, name, fn)
+    fast_wire.install()
     for name, fn in _WALK.items():
         setattr(bokeh_model_util, name, fn)
     bokeh_model_module.visit_value_and_its_immediate_references = _visit_value
@@ -560,17 +452,12 @@ def uninstall() -> None:
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
     PropertyDescriptor.__set__ = _ORIGINAL["descriptor_set"]
     HasProps.__init__ = _ORIGINAL["hasprops_init"]
-    HasProps.query_properties_with_values = _ORIGINAL["query_properties_with_values"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
-    Model.ref = _ORIGINAL["ref"]
-    DataSpec.to_serializable = _ORIGINAL["dataspec_to_serializable"]
-    for name in _SERIALIZER:
-        setattr(Serializer, name, _ORIGINAL[f"serializer.{name}"])
+    fast_wire.uninstall()
     for name in _WALK:
         setattr(bokeh_model_util, name, _ORIGINAL[f"util.{name}"])
     bokeh_model_module.visit_value_and_its_immediate_references = _ORIGINAL["util.visit_value_and_its_immediate_references"]
     _overridden_defaults.cache_clear()
-    _required.cache_clear()
     _reference_properties.cache_clear()
     _MODEL_FREE.clear()
     _MODEL_DEFAULTS.clear()

@@ -409,3 +409,40 @@ def test_uninstall_restores_bokehs_functions():
     assert HasProps.__init__ is fast_bokeh._ORIGINAL["hasprops_init"]
     if before:
         fast_bokeh.install()
+
+
+def test_plain_values_are_encoded_as_bokehs_serializer_encodes_them():
+    """The direct encoding of strings, numbers, flags and plain lists and tuples (dashboard.fast_wire) is Bokeh's."""
+    import warnings
+
+    import numpy as np
+    from bokeh.core.serialization import Serializer
+
+    nan, inf = float("nan"), float("inf")
+    values = ["x", "", True, False, None, 0, -3, 2**53 - 1, 2**53, -(2**53), 10**20, 1.5, -0.0, nan, inf, -inf,
+              [1, 2.5, "a", None, [nan, -inf]], (1, (2, (3.5,))), [], (), {"a": [1, (2,)], "b": inf},
+              np.float64(1.5), np.int64(3), {1, 2}, Div(text="a model in a list").tags]
+
+    def encoded(enabled: bool):
+        with installed(enabled), warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            out = [Serializer().encode(value) for value in values]
+        return json.dumps(out), [str(w.message) for w in caught]
+
+    assert encoded(True) == encoded(False)  # the same encodings, and the same warnings (integers beyond 2**53)
+    circular: list = [1]
+    circular.append(circular)
+    for enabled in (True, False):
+        with installed(enabled), pytest.raises(Exception, match="circular"):
+            Serializer(check_circular=True).encode(circular)
+
+
+def test_each_models_attributes_are_sent_in_bokehs_order(whole_page):
+    """The serializer's pick of a model's properties (dashboard.fast_wire) keeps Bokeh's order, not only its set."""
+    doc = _page(whole_page)
+    models = sorted(doc.models, key=lambda model: model.id)
+    with installed(True):
+        ours = [list(model.properties_with_values(include_defaults=False)) for model in models]
+    with installed(False):
+        theirs = [list(model.properties_with_values(include_defaults=False)) for model in models]
+    assert len(models) > 500 and ours == theirs
