@@ -43,7 +43,7 @@ from panel.viewable import Viewable
 from tornado.iostream import StreamClosedError
 from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
 
-from dashboard import busy, fast_bokeh
+from dashboard import busy, fast_bokeh, page_resources
 
 __all__ = ["prepare_process", "release", "track", "tracked", "when_closed"]
 
@@ -299,6 +299,8 @@ def prepare_process(warm: Callable[[], None] | None = None) -> None:
       session's cost; :mod:`dashboard.fast_bokeh` memoizes them (same documents, tested).
     - Websockets send without Nagle's algorithm (:func:`websockets_without_delay`), and a
       message's frames in one write (:func:`dispatch_in_one_write`, :func:`send_message_in_one_write`).
+    - A page's script and style-sheet list is worked out once per configuration
+      (:mod:`dashboard.page_resources`), not for each session.
     - A session's busy spinner shows its own work only (:mod:`dashboard.busy`): Panel's
       busy state is process-wide, and set every open session's spinner per change.
     """
@@ -312,6 +314,7 @@ def prepare_process(warm: Callable[[], None] | None = None) -> None:
     fast_bokeh.install()
     websockets_without_delay()
     websocket_messages_in_one_write()
+    page_resources.memoize_page_resources()
     busy.install()
     if warm is not None:
         warm()

@@ -1,0 +1,41 @@
+"""dashboard.page_resources: a page's resources, memoized, are what Panel bundles for it, whatever it depends on."""
+
+from __future__ import annotations
+
+import panel as pn
+from bokeh.document import Document
+from bokeh.core import has_props
+from bokeh.models import Div
+from bokeh.resources import Resources
+from panel.io.resources import bundle_resources
+from panel.io.state import set_curdoc
+
+from dashboard.page_resources import page_bundle
+
+
+def _fields(bundle) -> tuple:
+    return (bundle.js_files, bundle.js_raw, bundle.css_files, bundle.css_raw, bundle.hashes, bundle.js_modules,
+            bundle.js_module_exports)
+
+
+def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatch):
+    from dashboard.app import App
+
+    doc = Document()
+    resources = Resources(mode="server", root_url="/")
+    with set_curdoc(doc):
+        App().template().server_doc(doc)
+        first = page_bundle(doc.roots, resources)
+        assert _fields(first) == _fields(bundle_resources(doc.roots, resources))
+        assert page_bundle(doc.roots, resources) is first  # kept
+        # Panel's settings: an extra style sheet is in the next page's bundle, as in Panel's own
+        with pn.config.set(css_files=["https://example.org/extra.css"]):
+            extra = page_bundle(doc.roots, resources)
+            assert _fields(extra) == _fields(bundle_resources(doc.roots, resources)) != _fields(first)
+        # the server's resources: another mode is another bundle
+        cdn = Resources(mode="cdn")
+        assert _fields(page_bundle(doc.roots, cdn)) == _fields(bundle_resources(doc.roots, cdn)) != _fields(first)
+        # a model class defined later (it may need scripts of its own): worked out again
+        monkeypatch.setitem(has_props._default_resolver._known_models, "tests.Later", Div)
+        later = page_bundle(doc.roots, resources)
+        assert later is not first and _fields(later) == _fields(bundle_resources(doc.roots, resources))
