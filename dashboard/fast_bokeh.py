@@ -18,7 +18,8 @@ Building and serializing a Bokeh document reads every property's default many ti
 - ``DataSpec.to_serializable`` (every color, width, x or y of every glyph sent) builds its value
   type again without strings (``replace(String, Nothing())``), a new tree of property objects.
 - A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
-  adding a root) reads every reference property through its descriptor, defaults included, and
+  adding a root) matches each model against a general query (``select``, even for one type), and
+  reads every reference property through its descriptor, defaults included, and
   runs an import statement and rebuilds the class's reference properties for every value.
 - ``HasProps.__init__`` looks every property of the class up, for every new model, to find the
   few whose default it makes at once (a mutable or model default).
@@ -58,7 +59,7 @@ import functools
 from collections import deque
 from copy import copy
 from contextlib import contextmanager
-from typing import Any, Callable, Iterator, NamedTuple
+from typing import Any, Callable, Iterable, Iterator, NamedTuple
 
 from bokeh.core.has_props import HasProps
 from bokeh.core.property.bases import Property
@@ -83,6 +84,7 @@ _ORIGINAL: dict[str, Any] = {
     "descriptor_set": PropertyDescriptor.__set__,
     "hasprops_init": HasProps.__init__,
     "themed_values": HasProps.themed_values,
+    "select": Model.select,
     **fast_wire.ORIGINAL,
     **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
                                                                     "visit_value_and_its_immediate_references")},
@@ -408,6 +410,17 @@ def _collect_filtered_models(discard: Callable[[Model], bool] | None, *input_val
     return collected
 
 
+def _select(self: Model, selector: Any) -> Iterable[Model]:
+    # Bokeh matches every model against the selector in general (bokeh.core.query.match); a selector of
+    # one type, the one Panel uses for every root it adds (remove_root), pane and style-sheet patch, is an
+    # isinstance test (match's own), without the matching around it
+    if type(selector) is dict and len(selector) == 1:
+        kind = selector.get("type")
+        if isinstance(kind, type):
+            return (model for model in self.references() if isinstance(model, kind))
+    return _ORIGINAL["select"](self, selector)
+
+
 _WALK = {"collect_filtered_models": _collect_filtered_models,
          "visit_immediate_value_references": _visit_immediate_value_references,
          "visit_value_and_its_immediate_references": _visit_value}
@@ -439,6 +452,7 @@ def install() -> None:
     PropertyDescriptor.__set__ = _descriptor_set
     HasProps.__init__ = _hasprops_init
     HasProps.themed_values = _themed_values
+    Model.select = _select
     fast_wire.install()
     for name, fn in _WALK.items():
         setattr(bokeh_model_util, name, fn)
@@ -453,6 +467,7 @@ def uninstall() -> None:
     PropertyDescriptor.__set__ = _ORIGINAL["descriptor_set"]
     HasProps.__init__ = _ORIGINAL["hasprops_init"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
+    Model.select = _ORIGINAL["select"]
     fast_wire.uninstall()
     for name in _WALK:
         setattr(bokeh_model_util, name, _ORIGINAL[f"util.{name}"])

@@ -8,6 +8,7 @@ required property.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import re
@@ -446,3 +447,16 @@ def test_each_models_attributes_are_sent_in_bokehs_order(whole_page):
     with installed(False):
         theirs = [list(model.properties_with_values(include_defaults=False)) for model in models]
     assert len(models) > 500 and ours == theirs
+
+
+def test_a_select_by_type_finds_what_bokehs_query_finds(whole_page):
+    """Model.select of one type (dashboard.fast_bokeh._select) against Bokeh's general query."""
+    from bokeh.core.query import find
+    from bokeh.models import CustomJS, ImportedStyleSheet, LayoutDOM
+
+    doc = _page(whole_page)
+    selectors = ({"type": Model}, {"type": CustomJS}, {"type": ImportedStyleSheet}, {"type": LayoutDOM},
+                 {"type": Div, "visible": True}, {"name": "A z_ch"})
+    with installed(True):
+        for root, selector in itertools.product(doc.roots, selectors):
+            assert list(root.select(selector)) == list(find(root.references(), selector))
