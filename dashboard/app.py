@@ -88,6 +88,23 @@ try {
 STICKY = {"position": "sticky", "top": "0", "z-index": "20", "background": "var(--background-color, white)"}
 
 
+class RenderedOnceShown(pn.Tabs):
+    """Panel's Tabs that render only the shown tab until the first change of tab, and every tab from then on.
+
+    A new session renders one tab slot instead of nine; Panel's ``dynamic`` tabs would rebuild a tab in the
+    browser at every switch (~0.7 s for the time tab, ~0.1 s when every tab stays rendered).
+    """
+
+    def __init__(self, *objects, **params):
+        super().__init__(*objects, dynamic=True, **params)
+
+    def _update_active(self, *events):
+        if self.dynamic and any(event.name == "active" for event in events):
+            self.dynamic = False  # renders every tab, the one being left included (Panel would unrender it)
+            return
+        super()._update_active(*events)
+
+
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
@@ -110,8 +127,8 @@ class App:
         # a tab's slot gets its view when first shown (a tab's own object replaced in the page left BokehJS's hidden
         # tab over the shown one: the slot's content is replaced instead)
         self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
-        self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
-                            dynamic=False, sizing_mode="stretch_width")
+        self.tabs = RenderedOnceShown(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
+                                      sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
         self.link = LinkSync(s, self.tabs, [key for key, _, _ in TABS], location, query or {})
         self._tab_changed()
