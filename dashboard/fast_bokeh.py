@@ -84,6 +84,7 @@ _ORIGINAL: dict[str, Any] = {
     "descriptor_set": PropertyDescriptor.__set__,
     "hasprops_init": HasProps.__init__,
     "themed_values": HasProps.themed_values,
+    "apply_theme": HasProps.apply_theme,
     "select": Model.select,
     **fast_wire.ORIGINAL,
     **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
@@ -303,6 +304,14 @@ def _hasprops_init(self: HasProps, **properties: Any) -> None:
     values["_initialized"] = True
 
 
+def _apply_theme(self: HasProps, property_values: dict[str, Any]) -> None:
+    # a model that no theme touches (~600 of a page's ~650, at each document it joins): Bokeh's own
+    # finds nothing to change, after an AttributeError raised and caught (hasattr(__themed_values__))
+    if not property_values and self.__dict__.get("__themed_values__") is None:
+        return
+    _ORIGINAL["apply_theme"](self, property_values)
+
+
 def _themed_values(self: HasProps) -> dict[str, Any] | None:
     # Bokeh's getattr(self, "__themed_values__", None) raises and catches two AttributeErrors
     # (through HasProps.__getattr__) for every unthemed model, at every default read
@@ -452,6 +461,7 @@ def install() -> None:
     PropertyDescriptor.__set__ = _descriptor_set
     HasProps.__init__ = _hasprops_init
     HasProps.themed_values = _themed_values
+    HasProps.apply_theme = _apply_theme
     Model.select = _select
     fast_wire.install()
     for name, fn in _WALK.items():
@@ -467,6 +477,7 @@ def uninstall() -> None:
     PropertyDescriptor.__set__ = _ORIGINAL["descriptor_set"]
     HasProps.__init__ = _ORIGINAL["hasprops_init"]
     HasProps.themed_values = _ORIGINAL["themed_values"]
+    HasProps.apply_theme = _ORIGINAL["apply_theme"]
     Model.select = _ORIGINAL["select"]
     fast_wire.uninstall()
     for name in _WALK:
