@@ -255,5 +255,6 @@ def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
 
 
 if __name__.startswith("bokeh"):  # served by `panel serve`
-    pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width")
+    # Panel gives every component class an IDE signature at each call, ~4 ms of every session: none in a server
+    pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width", apply_signatures=False)
     serve()
