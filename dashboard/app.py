@@ -88,38 +88,6 @@ try {
 STICKY = {"position": "sticky", "top": "0", "z-index": "20", "background": "var(--background-color, white)"}
 
 
-class TabSlots(pn.Tabs):
-    """Panel's Tabs of one slot (a Column) per title, the slot to put a tab's view in.
-
-    A new page renders the shown tab only, with Panel's ``dynamic`` tabs, and makes
-    the other slots at the first change of tab: a new session then makes and renders
-    one slot instead of nine.  From that change on every tab stays rendered: dynamic
-    tabs would rebuild a tab in the browser at every switch (~0.7 s for the time tab,
-    against ~0.1 s when it stays rendered).
-    """
-
-    def __init__(self, titles, active: int = 0, **params):
-        self._slots: list = [pn.Column(sizing_mode="stretch_width") if i == active else None for i in range(len(titles))]
-        objects = [(title, pn.Spacer() if slot is None else slot) for title, slot in zip(titles, self._slots)]
-        super().__init__(*objects, active=active, dynamic=True, **params)
-
-    def slot(self, index: int) -> pn.Column:
-        """The slot of tab ``index`` (made now, with every other, if it is not yet)."""
-        if self._slots[index] is None:
-            self._render_every_tab()
-        return self._slots[index]
-
-    def _render_every_tab(self) -> None:
-        self._slots = [pn.Column(sizing_mode="stretch_width") if slot is None else slot for slot in self._slots]
-        self.param.update(objects=list(self._slots), dynamic=False)  # the tab being left stays rendered (Panel's would not)
-
-    def _update_active(self, *events):
-        if self.dynamic and any(event.name == "active" for event in events):
-            self._render_every_tab()
-            return
-        super()._update_active(*events)
-
-
 class App:
     """One session's dashboard: the state plus every view bound to it."""
 
@@ -141,7 +109,11 @@ class App:
         s.param.watch(self._show_error, "error")
         # a tab's slot gets its view when first shown (a tab's own object replaced in the page left BokehJS's hidden
         # tab over the shown one: the slot's content is replaced instead)
-        self.tabs = TabSlots([TAB_KEYS[key] for key, _, _ in TABS], sizing_mode="stretch_width")
+        # every tab rendered from the start: with Panel's dynamic tabs every switch is ~0.6 s slower in the browser;
+        # rendering the other tabs at the first switch saves a new session ~7 ms, and costs that switch ~0.25 s
+        self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
+        self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
+                            dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._tab_changed, "active")
         self.link = LinkSync(s, self.tabs, [key for key, _, _ in TABS], location, query or {})
         self._tab_changed()
@@ -154,7 +126,7 @@ class App:
             cls = TABS[index][2]
             view = cls(state=self.state, active=False) if issubclass(cls, TabView) else cls(state=self.state)
             self._views[name] = view
-            self.tabs.slot(index)[:] = [view]
+            self._slots[index][:] = [view]
         return self._views[name]
 
     def __getattr__(self, name: str):

@@ -186,26 +186,3 @@ def test_the_whole_page_passes_bokehs_document_validation(whole_page):
     assert not issues.error, issues.error
     assert not issues.warning, issues.warning
 
-
-def test_a_new_page_renders_the_shown_tab_only_and_every_tab_after_the_first_change():
-    """The tabs (dashboard.app.RenderedOnceShown): one slot rendered for a new page; from the first change of tab on,
-    every tab stays rendered, so later switches only show and hide (the browser rebuilds nothing)."""
-    from bokeh.document import Document
-    from bokeh.models import Spacer, Tabs
-    from panel.io.state import set_curdoc
-
-    doc = Document()
-    with set_curdoc(doc):
-        app = App()
-        app.template().server_doc(doc)
-        tabs = next(model for model in doc.models if isinstance(model, Tabs))
-        unrendered = [isinstance(panel.child, Spacer) for panel in tabs.tabs]
-        assert unrendered == [False] + [True] * (len(tabs.tabs) - 1)
-        time_tab = tabs.tabs[0].child
-        app.show("modes")
-        assert not any(isinstance(panel.child, Spacer) for panel in tabs.tabs)
-        assert tabs.tabs[0].child is time_tab and app.modes.active  # the tab left kept its models
-        panels = list(tabs.tabs)
-        app.show("comfort")
-        app.show("time_response")
-        assert list(tabs.tabs) == panels and all(a is b for a, b in zip(tabs.tabs, panels))
