@@ -141,12 +141,20 @@ def markdown_html(text: str) -> str:
 
 
 class Message:
-    """A Markdown model shown by its text, as a Markdown pane is: ``object`` (the Markdown) and ``visible``."""
+    """A model shown by its Markdown text, as a Markdown pane is: ``object`` (the Markdown) and ``visible``.
 
-    def __init__(self, model: HTML, text: str = ""):
+    Only a changed text is rendered (:meth:`render`) and sent.
+    """
+
+    def __init__(self, model, text: str = ""):
         self.model = model
         self._text = None
         self.object = text
+
+    @staticmethod
+    def render(text: str) -> str:
+        """The model's ``text`` for a Markdown text (Panel's Markdown pane's HTML)."""
+        return markdown_html(text)
 
     @property
     def object(self) -> str:
@@ -156,7 +164,7 @@ class Message:
     def object(self, text: str) -> None:
         if text != self._text:
             self._text = text
-            self.model.text = markdown_html(text)
+            self.model.text = self.render(text)
 
     @property
     def visible(self) -> bool:

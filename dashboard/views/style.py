@@ -23,6 +23,7 @@ from bokeh.models.annotations.geometry import DEFAULT_BOX_ANNOTATION_HANDLES
 from bokeh.models.tools import DEFAULT_BOX_ZOOM_OVERLAY
 from bokeh.plotting import figure
 
+from ..kit import Message
 from ..prototypes import COPYABLE
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
 
@@ -34,7 +35,7 @@ WIDTH = {"A": 2.0, "B": 2.4}
 PNG_SCALE = 2
 
 
-class Caption:
+class Caption(Message):
     """A one-paragraph caption as a plain Bokeh ``Div``: an update sends its text and nothing else.
 
     A Markdown pane re-renders through Panel's design system and sets its stylesheets
@@ -44,20 +45,16 @@ class Caption:
     """
 
     def __init__(self, text: str = "", margin=(0, 10)):
-        self.div = Div(text="", margin=margin, sizing_mode="stretch_width")
-        self._text = None
-        self.object = text
+        super().__init__(Div(text="", margin=margin, sizing_mode="stretch_width"), text)
 
     @property
-    def object(self) -> str:
-        return self._text
+    def div(self) -> Div:
+        return self.model
 
-    @object.setter
-    def object(self, text: str) -> None:
-        if text != self._text:
-            self._text = text
-            parts = html.escape(text).split("**")
-            self.div.text = "".join(f"<b>{p}</b>" if i % 2 else p for i, p in enumerate(parts))
+    @staticmethod
+    def render(text: str) -> str:
+        parts = html.escape(text).split("**")
+        return "".join(f"<b>{p}</b>" if i % 2 else p for i, p in enumerate(parts))
 
     def __panel__(self):
         return pn.pane.Bokeh(self.div, sizing_mode="stretch_width", margin=0)
