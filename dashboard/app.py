@@ -95,7 +95,7 @@ class App:
         self.state = state if state is not None else create_state()
         s = self.state
         # a Bokeh button with its CustomJS set now (see SchematicView: Panel's js_on_click is slow and keeps sessions alive)
-        kit = Kit()
+        self._kit = kit = Kit()  # the page's own models (about text, message, top pane) share its style sheets
         self.copy_link = Button(label="Copy link to this configuration", button_type="primary", sizing_mode="stretch_width",
                                 margin=(5, 10))
         self.copy_link.js_on_event("button_click", CustomJS(args={"button": self.copy_link, "label": self.copy_link.label},
@@ -108,9 +108,9 @@ class App:
         self.error = Message(kit.alert("", visible=False, sizing_mode="stretch_width", margin=(0, 10)))
         s.param.watch(self._show_error, "error")
         # a tab's slot gets its view when first shown (a tab's own object replaced in the page left BokehJS's hidden
-        # tab over the shown one: the slot's content is replaced instead)
-        # every tab rendered from the start: with Panel's dynamic tabs every switch is ~0.6 s slower in the browser;
-        # rendering the other tabs at the first switch saves a new session ~7 ms, and costs that switch ~0.25 s
+        # tab over the shown one: the slot's content is replaced instead). Every slot is rendered from the start:
+        # with Panel's dynamic tabs every switch is ~0.6 s slower in the browser, and rendering the other slots at
+        # the first switch saves a new session ~7 ms but costs that switch ~0.25 s
         self._slots = [pn.Column(sizing_mode="stretch_width") for _ in TABS]
         self.tabs = pn.Tabs(*((TAB_KEYS[key], slot) for (key, _, _), slot in zip(TABS, self._slots)),
                             dynamic=False, sizing_mode="stretch_width")
@@ -164,7 +164,7 @@ class App:
     def main(self) -> pn.Column:
         """The main column: the messages and the side view stay on top while the tabs scroll."""
         # one pane, drawn as Panel's Column of the message and the side view's pane
-        kit = Kit()
+        kit = self._kit
         top = kit.column([self.error.model, *kit.as_panes([self.schematic.layout])], sizing_mode="stretch_width", styles=STICKY,
                          margin=0)
         return pn.Column(pn.pane.Bokeh(top, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets)), self.tabs,
