@@ -42,23 +42,23 @@ def _uses_mathjax(roots, enable_mathjax) -> bool:
     return loaded or (bool(roots) and (_use_mathjax(roots) or _panel_use_mathjax(roots)))
 
 
-def _key(roots, resources, notebook: bool, reloading: bool, enable_mathjax) -> tuple:
+def _key(resources, notebook: bool, reloading: bool, use_mathjax: bool) -> tuple:
     """Everything the bundle depends on besides Panel's code."""
     described = tuple(getattr(resources, name, None) for name in ("mode", "root_url", "absolute", "minified", "log_level",
                                                                    "version", "dev", "path_versioner"))
     settings = repr([getattr(config, name) for name in _config_names()])  # read as Panel reads them: a session's own first
     return (type(resources), described, tuple(getattr(resources, "components", ()) or ()), pn_state.rel_path,
             tuple(sorted(panel_extension._loaded_extensions)), settings, len(Model.model_class_reverse_map),
-            notebook, reloading, _uses_mathjax(roots, enable_mathjax))
+            notebook, reloading, use_mathjax)
 
 
 def page_bundle(roots, resources, notebook: bool = False, reloading: bool = False, enable_mathjax="auto"):
     """``bundle_resources``, memoized by :func:`_key` (at most 16 kept)."""
-    key = _key(roots, resources, notebook, reloading, enable_mathjax)
+    use_mathjax = _uses_mathjax(roots, enable_mathjax)
+    key = _key(resources, notebook, reloading, use_mathjax)
     found = _BUNDLES.get(key)
     if found is None:
-        found = bundle_resources(roots, resources, notebook=notebook, reloading=reloading,
-                                 enable_mathjax=key[-1])
+        found = bundle_resources(roots, resources, notebook=notebook, reloading=reloading, enable_mathjax=use_mathjax)
         with _LOCK:
             if len(_BUNDLES) >= _MAX_BUNDLES:
                 _BUNDLES.clear()
