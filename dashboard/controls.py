@@ -22,7 +22,8 @@ import param
 from bokeh.events import ButtonClick
 from bokeh.models import Column
 
-from model import GROUPS, PARAMETER_SPECS, PRESETS, TruckParameters
+from model import GROUPS, PARAMETER_SPECS, PRESETS
+from model.parameters import shared_parameters
 
 from .kit import Kit, markdown_html
 from .prototypes import prototype
@@ -145,7 +146,7 @@ class _Builder:
         self.bind("_bind_click", button, action, *args)
         return button
 
-    def group_content(self, group: str, sliders: dict, beam_length=None, distances=None) -> list:
+    def group_content(self, group: str, sliders: dict, beam_length, distances) -> list:
         """The rows of a truck-parameter card; its sliders go into ``sliders`` by parameter name."""
         rows = []
         for spec in PARAMETER_SPECS:
@@ -203,7 +204,7 @@ def sidebar_models() -> SidebarModels:
     def group(title: str):
         if title != OPEN_GROUP:
             card = kit.card(title, [], collapsed=True)
-            bindings.append(("_bind_card", card, (title,)))  # filled when first opened
+            build.bind("_bind_card", card, title)  # filled when first opened
             return card
         return kit.card(title, build.group_content(title, sliders, beam_length, distances))
 
@@ -345,7 +346,7 @@ class Controls(pn.viewable.Viewer):
         if length > 0 and self.beam_length.value != length:  # an invalid s_2/s_3 pair is the model's to reject
             set_slider(self.beam_length, length)
         try:
-            d = TruckParameters(**values).derived_distances()
+            d = shared_parameters(values).derived_distances()  # built once per set of values, as the solve's
             text = "Paper's distances [m]: " + ", ".join(f"{k} = {v:.3g}" for k, v in d.items())
             self.distances.text = html.escape(f"<p>{html.escape(text)}</p>")
         except ValueError:
