@@ -71,19 +71,6 @@ const fallback = () => {
 };
 if (navigator.clipboard && window.isSecureContext) { navigator.clipboard.writeText(url).then(done, fallback); } else { fallback(); }
 """
-#: Run in the browser once the page is ready. BokehJS rewrites each plot's inline <style> elements at every
-#: repaint, mostly with the text they already hold; each rewrite invalidates the page's style sheets, and the
-#: plots' visuals then read CSS variables (getComputedStyle) and force a full style recalculation, ~70 per
-#: slider update (~60 ms). An unchanged text is not written again: same styles, a third less paint time.
-UNCHANGED_STYLES_JS = """
-try {
-  const sheet = Bokeh.require("core/dom").InlineStyleSheet.prototype;
-  if (!sheet._writes_changes_only) {
-    sheet._update = function(css) { if (this.el.textContent !== css) { this.el.textContent = css; } };
-    sheet._writes_changes_only = true;
-  }
-} catch (err) { console.debug("tandem-ride: BokehJS style sheets left as they are", err); }
-"""
 #: Keeps the side view on screen while the tabs scroll under it (a projector shows both at 1280x720).
 STICKY = {"position": "sticky", "top": "0", "z-index": "20", "background": "var(--background-color, white)"}
 
@@ -222,7 +209,6 @@ def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     with doc.models.freeze():
         page = create_app().servable(title=title)
     busy.attach(doc, page.busy_indicator)  # its spinner turns for this session's work only (Panel's turns for every session's)
-    doc.js_on_event("document_ready", CustomJS(code=UNCHANGED_STYLES_JS))
     return page
 
 

@@ -7,10 +7,14 @@ class for the files it needs, resolves each path and builds the design's resourc
 Panel's configuration and extensions (the session's, as Panel resolves them), the
 component classes defined, and whether the page needs MathJax, never on the
 session otherwise; so it is kept per all of those (:func:`_key`).
+
+The page's scripts end with the dashboard's own fixes of BokehJS's repaints
+(:data:`dashboard.bokehjs_fixes.PAGE_JS`), which must run before the document is built.
 """
 
 from __future__ import annotations
 
+import copy
 import functools
 import threading
 from typing import Any
@@ -21,6 +25,8 @@ from bokeh.model import Model
 from panel.config import config, panel_extension
 from panel.io.resources import _panel_use_mathjax, bundle_resources
 from panel.io.state import state as pn_state
+
+from .bokehjs_fixes import PAGE_JS
 
 __all__ = ["memoize_page_resources", "page_bundle"]
 
@@ -53,12 +59,13 @@ def _key(resources, notebook: bool, reloading: bool, use_mathjax: bool) -> tuple
 
 
 def page_bundle(roots, resources, notebook: bool = False, reloading: bool = False, enable_mathjax="auto"):
-    """``bundle_resources``, memoized by :func:`_key` (at most 16 kept)."""
+    """``bundle_resources`` plus :data:`~dashboard.bokehjs_fixes.PAGE_JS`, memoized by :func:`_key` (at most 16 kept)."""
     use_mathjax = _uses_mathjax(roots, enable_mathjax)
     key = _key(resources, notebook, reloading, use_mathjax)
     found = _BUNDLES.get(key)
     if found is None:
-        found = bundle_resources(roots, resources, notebook=notebook, reloading=reloading, enable_mathjax=use_mathjax)
+        found = copy.copy(bundle_resources(roots, resources, notebook=notebook, reloading=reloading, enable_mathjax=use_mathjax))
+        found.js_raw = [*found.js_raw, PAGE_JS]  # after BokehJS and its settings, before the document's script
         with _LOCK:
             if len(_BUNDLES) >= _MAX_BUNDLES:
                 _BUNDLES.clear()

@@ -1,4 +1,5 @@
-"""dashboard.page_resources: a page's resources, memoized, are what Panel bundles for it, whatever it depends on."""
+"""dashboard.page_resources: a page's resources, memoized, are what Panel bundles for it (then the dashboard's own
+script), whatever it depends on."""
 
 from __future__ import annotations
 
@@ -10,11 +11,17 @@ from bokeh.resources import Resources
 from panel.io.resources import bundle_resources
 from panel.io.state import set_curdoc
 
+from dashboard.bokehjs_fixes import PAGE_JS
 from dashboard.page_resources import page_bundle
 
 
-def _fields(bundle) -> tuple:
-    return (bundle.js_files, bundle.js_raw, bundle.css_files, bundle.css_raw, bundle.hashes, bundle.js_modules,
+def _fields(bundle, ours: bool = False) -> tuple:
+    """The bundle's parts; ``ours``: a memoized bundle, whose scripts end with the dashboard's (checked, then left out)."""
+    js_raw = list(bundle.js_raw)
+    if ours:
+        assert js_raw[-1] == PAGE_JS and PAGE_JS not in js_raw[:-1], "the dashboard's script is not the page's last"
+        js_raw = js_raw[:-1]
+    return (bundle.js_files, js_raw, bundle.css_files, bundle.css_raw, bundle.hashes, bundle.js_modules,
             bundle.js_module_exports)
 
 
@@ -26,16 +33,16 @@ def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatc
     with set_curdoc(doc):
         App().template().server_doc(doc)
         first = page_bundle(doc.roots, resources)
-        assert _fields(first) == _fields(bundle_resources(doc.roots, resources))
+        assert _fields(first, ours=True) == _fields(bundle_resources(doc.roots, resources))
         assert page_bundle(doc.roots, resources) is first  # kept
         # Panel's settings: an extra style sheet is in the next page's bundle, as in Panel's own
         with pn.config.set(css_files=["https://example.org/extra.css"]):
             extra = page_bundle(doc.roots, resources)
-            assert _fields(extra) == _fields(bundle_resources(doc.roots, resources)) != _fields(first)
+            assert _fields(extra, ours=True) == _fields(bundle_resources(doc.roots, resources)) != _fields(first, ours=True)
         # the server's resources: another mode is another bundle
         cdn = Resources(mode="cdn")
-        assert _fields(page_bundle(doc.roots, cdn)) == _fields(bundle_resources(doc.roots, cdn)) != _fields(first)
+        assert _fields(page_bundle(doc.roots, cdn), ours=True) == _fields(bundle_resources(doc.roots, cdn)) != _fields(first, ours=True)
         # a model class defined later (it may need scripts of its own): worked out again
         monkeypatch.setitem(has_props._default_resolver._known_models, "tests.Later", Div)
         later = page_bundle(doc.roots, resources)
-        assert later is not first and _fields(later) == _fields(bundle_resources(doc.roots, resources))
+        assert later is not first and _fields(later, ours=True) == _fields(bundle_resources(doc.roots, resources))

@@ -330,20 +330,66 @@ def test_time_plots_refit_their_y_range_to_new_data(page: Page, server):
 
 #: Counts the writes of a <style> element's text during an update, and those that rewrite the text it holds.
 STYLE_WRITES_JS = """() => {
-  window.__style_writes = {all: 0, same: 0};
+  window.__style_writes = {all: 0, same: 0, renderers: 0};
   const text = Object.getOwnPropertyDescriptor(Node.prototype, 'textContent');
   Object.defineProperty(Node.prototype, 'textContent', {configurable: true, get() { return text.get.call(this); },
-    set(v) { if (this.tagName === 'STYLE') { window.__style_writes.all++; if (text.get.call(this) === v) window.__style_writes.same++; }
+    set(v) { if (this.tagName === 'STYLE') {
+               window.__style_writes.all++;
+               if (text.get.call(this) === v) window.__style_writes.same++;
+               const host = this.getRootNode().host;
+               if (host && host.classList.contains('bk-GlyphRenderer')) window.__style_writes.renderers++;
+             }
              text.set.call(this, v); }});
 }"""
 
+#: The time plots' legend and line views (found by their renderers' names A .../B ...): ``mark`` tags every legend
+#: item's element; then each legend reports its labels, how many of its item elements carry the tag, and each line
+#: where its element is placed (inline) against its view's box, and whether its own position style sheet holds text.
+LEGENDS_JS = """(mark) => {
+  const d = Bokeh.documents[0], out = {fixes: null, legends: [], lines: []};
+  const proto = (path, name) => Bokeh.require(path)[name].prototype;
+  out.fixes = [proto('models/annotations/legend', 'LegendView')._follows_items_only === true,
+               proto('core/dom', 'InlineStyleSheet')._writes_changes_only === true,
+               proto('models/renderers/renderer', 'RendererView')._placed_inline === true];
+  for (const m of d.all_models) {
+    if (!m.toolbar || !Array.isArray(m.renderers) || !m.renderers.some((r) => /^[AB] /.test(r.name || ''))) continue;
+    const view = Bokeh.index.find_one(m);
+    for (const v of view.renderer_views.values()) {
+      if (Array.isArray(v.entries)) {
+        if (mark) v.entries.forEach((e) => { e.el.dataset.mark = '1'; });
+        out.legends.push({labels: v.entries.map((e) => e.label_el.textContent),
+                          kept: v.entries.filter((e) => e.el.dataset.mark === '1').length,
+                          hidden: v.entries.map((e) => e.item.renderers.every((r) => !r.visible))});
+      } else if (/^[AB] /.test(v.model.name || '') && v.bbox && v.bbox.is_valid) {
+        const s = v.el.style;
+        out.lines.push({name: v.model.name, position: s.position, placed: [s.left, s.top, s.width, s.height].map(parseFloat),
+                        box: [v.bbox.left, v.bbox.top, v.bbox.width, v.bbox.height], sheet: v.position.el.textContent.trim()});
+      }
+    }
+  }
+  return out;
+}"""
+#: A click on the first item of the chassis-bounce legend, as a user's (the legend listens to pointerdown).
+LEGEND_CLICK_JS = """() => {
+  const d = Bokeh.documents[0], r = d.get_model_by_name('A z_ch');
+  const fig = [...d.all_models].find((m) => m.toolbar && Array.isArray(m.renderers) && m.renderers.includes(r));
+  const legend = [...Bokeh.index.find_one(fig).renderer_views.values()].find((v) => Array.isArray(v.entries));
+  legend.entries[0].el.dispatchEvent(new PointerEvent('pointerdown', {bubbles: true}));
+  return r.visible;
+}"""
 
-def test_a_repaint_rewrites_no_unchanged_style(page: Page, server):
-    """BokehJS's repaint rewrote each plot's <style> with the text it held (forcing ~70 style recalculations per
-    update): the page's fix (dashboard.app.UNCHANGED_STYLES_JS) leaves an unchanged style alone."""
+
+def test_an_update_repaints_without_rebuilding_legends_or_rewriting_styles(page: Page, server):
+    """BokehJS's repaint rebuilt every legend when any trace changed, rewrote each plot's <style> with the text it held,
+    and placed each line's element through a <style> of its own (each a style recalculation): the page's script
+    (dashboard.bokehjs_fixes) keeps a legend's items unless they change, writes no unchanged style and places a line by
+    its inline style.  The legends still follow their items: renamed with the variant, and a click still hides a line."""
     watch = PageWatch(page)
     open_dashboard(page, server.url)
     wait_server_idle(page)
+    first = page.evaluate(LEGENDS_JS, True)
+    assert first["fixes"] == [True, True, True], first["fixes"]
+    assert len(first["legends"]) == 7 and all(legend["kept"] == len(legend["labels"]) > 0 for legend in first["legends"])
     page.evaluate(STYLE_WRITES_JS)
     old = checksum(page, "A z_ch")
     press_slider(page, "bump height", "ArrowRight", 2)
@@ -351,7 +397,26 @@ def test_a_repaint_rewrites_no_unchanged_style(page: Page, server):
     wait_server_idle(page)
     page.wait_for_timeout(300)  # the repaints
     writes = page.evaluate("() => window.__style_writes")
-    assert writes["same"] == 0, writes
+    assert writes["same"] == 0 and writes["renderers"] == 0, writes
+    after = page.evaluate(LEGENDS_JS, False)
+    assert [legend["kept"] for legend in after["legends"]] == [len(legend["labels"]) for legend in first["legends"]], \
+        "a legend rebuilt its items for new data"
+    assert len(after["lines"]) >= 14, after["lines"]
+    for line in after["lines"]:
+        assert line["position"] == "absolute" and line["placed"] == pytest.approx(line["box"], abs=1e-3), line
+        assert line["sheet"] == "", line
+    # a new variant renames the items: the legends rebuild them, with the new names
+    page.locator(".bk-panel-models-widgets-CustomSelect").filter(has_text="variant B").locator("select").select_option("8dof")
+    wait_server_idle(page)
+    page.wait_for_timeout(300)
+    renamed = page.evaluate(LEGENDS_JS, False)
+    assert renamed["legends"][0]["labels"] != first["legends"][0]["labels"], renamed["legends"][0]
+    assert any("8dof" in label for label in renamed["legends"][0]["labels"] if label.startswith("B")), renamed["legends"][0]
+    assert renamed["legends"][0]["kept"] == 0
+    # a click on an item hides its line, and another shows it again
+    assert page.evaluate(LEGEND_CLICK_JS) is False
+    assert page.evaluate(LEGENDS_JS, False)["legends"][0]["hidden"][0] is True
+    assert page.evaluate(LEGEND_CLICK_JS) is True
     watch.check()
 
 

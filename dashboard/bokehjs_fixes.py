@@ -1,0 +1,98 @@
+"""Three BokehJS 3.9 repaint costs, fixed by a script of the page run before its document is built.
+
+A slider update changes ~20 traces in ~10 plots, and BokehJS then did far more than
+draw them (measured with Chromium's profiler on the served page):
+
+- **Legends rebuilt.**  A legend re-renders its items (new DOM, a new swatch canvas
+  each, then a style recalculation) whenever any model reachable from them changes:
+  ``on_transitive_change(items, ..., {recursive: true})``.  From an item, that is its
+  renderers, their data sources and, through the sources' callbacks (the browser's
+  y-range fit), every trace and range of the page: each update rebuilt every legend
+  several times, ~80 ms of a key press's repaint.  A legend shows its items and their
+  renderers' state (label, visibility, glyph), so here it follows those models only;
+  its swatches are repainted with the plot as before.
+- **Unchanged style sheets rewritten.**  Each repaint wrote every plot's inline
+  ``<style>`` again, mostly with the text it held; each write invalidated the page's
+  styles, and the plots' visuals then read CSS variables (``getComputedStyle``), one
+  forced style recalculation each.  An unchanged text is no longer written.
+- **Renderers placed through style sheets.**  Every renderer is also an element, placed
+  over what it draws by rewriting a ``<style>`` of its own at each paint; a line's box
+  is its data's extent, so every changed trace rewrote one, and the next plot's visuals
+  recalculated the page's styles again.  A renderer drawn in a plot's frame (not in a
+  side panel) is placed by its element's inline style instead (the same box), which
+  invalidates that element alone.
+
+Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as it
+is (a console debug message): a newer BokehJS loses the speed, not the page.
+``tests/browser`` checks that each acts.  The script is added to every served page's
+scripts by :mod:`dashboard.page_resources`.
+"""
+
+from __future__ import annotations
+
+__all__ = ["PAGE_JS"]
+
+_LEGEND_JS = """
+try {
+  const View = Bokeh.require("models/annotations/legend").LegendView;
+  const follow = View.prototype.on_transitive_change;
+  if (typeof follow !== "function") { throw new Error("no LegendView.on_transitive_change"); }
+  if (!View.prototype._follows_items_only) {
+    View.prototype.on_transitive_change = function (property, fn, options) {
+      if (property !== this.model.properties.items) { return follow.call(this, property, fn, options); }
+      // the items and the renderers they name; connected once each (a slot connected while its own
+      // signal is emitted would be called again in that emit)
+      let models = new Set();
+      const slot = () => { track(); fn(); };
+      const track = () => {
+        const now = new Set(this.model.items.flatMap((item) => [item, ...item.renderers]));
+        for (const model of models) { if (!now.has(model)) { this.disconnect(model.change, slot); } }
+        for (const model of now) { if (!models.has(model)) { this.connect(model.change, slot); } }
+        models = now;
+      };
+      track();
+      this.on_change(property, slot);
+    };
+    View.prototype._follows_items_only = true;
+  }
+} catch (err) { console.debug("tandem-ride: BokehJS legends left as they are", err); }
+"""
+
+_STYLES_JS = """
+try {
+  const sheet = Bokeh.require("core/dom").InlineStyleSheet.prototype;
+  if (typeof sheet._update !== "function") { throw new Error("no InlineStyleSheet._update"); }
+  if (!sheet._writes_changes_only) {
+    sheet._update = function (css) { if (this.el.textContent !== css) { this.el.textContent = css; } };
+    sheet._writes_changes_only = true;
+  }
+} catch (err) { console.debug("tandem-ride: BokehJS style sheets left as they are", err); }
+"""
+
+_PLACES_JS = """
+try {
+  const View = Bokeh.require("models/renderers/renderer").RendererView;
+  const place = View.prototype.update_position;
+  if (typeof place !== "function") { throw new Error("no RendererView.update_position"); }
+  if (!View.prototype._placed_inline) {
+    View.prototype.update_position = function () {
+      const { bbox } = this;
+      if (this.panel != null || bbox == null || !bbox.is_valid) {  // Bokeh's own way (a side panel's, or hidden)
+        if (this._inline_place) { this.el.style.cssText = ""; this._inline_place = false; }
+        return place.call(this);
+      }
+      if (!this._inline_place) { this.position.replace(""); this._inline_place = true; }
+      const { style } = this.el;
+      style.position = "absolute";
+      style.left = `${bbox.left}px`;
+      style.top = `${bbox.top}px`;
+      style.width = `${bbox.width}px`;
+      style.height = `${bbox.height}px`;
+    };
+    View.prototype._placed_inline = true;
+  }
+} catch (err) { console.debug("tandem-ride: BokehJS renderers placed as they were", err); }
+"""
+
+#: The page's script (after BokehJS's own, before the document is embedded): the three fixes.
+PAGE_JS = _LEGEND_JS + _STYLES_JS + _PLACES_JS
