@@ -5,9 +5,15 @@ directory) and drives headless Debian Chromium through Playwright (never
 ``playwright install``: /usr/bin/chromium).  Each measure is repeated and its
 median printed against the issue's goal:
 
-- key press -> plot: one ArrowRight on the k_Ls slider handle, from the keydown to
-  the first animation frame after the new "B z_ch" trace arrived (BokehJS paints
-  a changed plot in the next frame), one press at a time on an idle page;
+- key press -> plot: one ArrowRight on the k_Ls slider handle (each press a new value,
+  so a new solve: until 2026-12-22 the presses alternated right and left, between two
+  values whose solves the server had kept), from the keydown to
+  the frame after the one that painted the new "B z_ch" trace, one press at a time on
+  an idle page.  The probe sees the new data in an animation frame's callbacks, before
+  BokehJS's own (queued later, by the update), which paint the plots in that frame; the
+  next frame's callbacks run after it is committed.  Until 2026-12-22 the figure was
+  taken one frame later still (two frames after the one that saw the data), printed
+  beside it as "one frame later";
 - tab opening: a click on a tab header until its plots are drawn and the server is idle;
 - the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser;
 - the Design study's default 40x40 map (3,200 evaluations): from the Run click to the "Done" status
@@ -43,18 +49,22 @@ TABS = ("Tire loads", "Frequency response", "Ride comfort & loads", "Modes")
 READY_JS = """() => { const d = window.Bokeh && Bokeh.documents && Bokeh.documents[0];
   return !!(d && d.is_idle && d.get_model_by_name('B z_ch')); }"""
 IDLE_JS = "() => document.querySelectorAll('.loader.spin').length === 0"
-#: keydown time, time the trace's data changed, and the next animation frame after it (painted)
+#: keydown time, time the trace's data changed (seen in a frame BokehJS then paints), the next frame (painted)
+#: and the one after it
 PROBE_JS = """(name) => {
   const src = Bokeh.documents[0].get_model_by_name(name).data_source;
   const sum = () => { const y = src.data.y; let s = 0; for (let i = 0; i < y.length; i++) s += y[i] * y[i]; return s; };
-  const probe = {base: sum(), t_input: null, t_change: null, t_paint: null};
+  const probe = {base: sum(), t_input: null, t_change: null, t_paint: null, t_later: null};
   window.__probe = probe;
   document.addEventListener('keydown', () => { if (probe.t_input === null) probe.t_input = performance.now(); },
                             {capture: true, once: true});
   const tick = () => {
     if (probe.t_change === null && sum() !== probe.base) {
       probe.t_change = performance.now();
-      requestAnimationFrame(() => requestAnimationFrame(() => { probe.t_paint = performance.now(); }));
+      requestAnimationFrame(() => {
+        probe.t_paint = performance.now();
+        requestAnimationFrame(() => { probe.t_later = performance.now(); });
+      });
       return;
     }
     requestAnimationFrame(tick);
@@ -81,21 +91,22 @@ NEW_DRAWN_JS = """(els) => els.some((f) => {
 })"""
 
 
-def key_latencies(page, presses: int) -> tuple[list[float], list[float]]:
+def key_latencies(page, presses: int) -> tuple[list[float], list[float], list[float]]:
     handle = page.locator(".bk-Slider").filter(has=page.locator(".bk-slider-title", has_text="k_Ls")).locator(".noUi-handle")
     handle.scroll_into_view_if_needed()
-    changed, painted = [], []
+    changed, painted, later = [], [], []
     for k in range(presses):
         page.evaluate(PROBE_JS, "B z_ch")
         handle.focus()
-        handle.press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
-        page.wait_for_function("() => window.__probe.t_paint !== null", timeout=30_000)
+        handle.press("ArrowRight")
+        page.wait_for_function("() => window.__probe.t_later !== null", timeout=30_000)
         probe = page.evaluate("() => window.__probe")
         changed.append(probe["t_change"] - probe["t_input"])
         painted.append(probe["t_paint"] - probe["t_input"])
+        later.append(probe["t_later"] - probe["t_input"])
         page.wait_for_function(IDLE_JS, timeout=30_000)
         page.wait_for_timeout(150)
-    return changed[1:], painted[1:]  # the first press also warms the page's code paths
+    return changed[1:], painted[1:], later[1:]  # the first press also warms the page's code paths
 
 
 def tab(page, title: str):
@@ -175,10 +186,11 @@ def main() -> int:
             page.goto(server.url)
             page.wait_for_function(READY_JS, timeout=120_000)
             page.wait_for_function(IDLE_JS, timeout=60_000)
-            changed, painted = key_latencies(page, args.presses)
+            changed, painted, later = key_latencies(page, args.presses)
             med = statistics.median(painted)
             rows.append(("key press -> plot painted (k_Ls)", f"median {med:.0f} ms, p90 {sorted(painted)[int(0.9 * (len(painted) - 1))]:.0f} ms "
-                         f"(data in {statistics.median(changed):.0f} ms), n={len(painted)}", f"<= {GOAL_KEY_MS:.0f} ms", med / GOAL_KEY_MS))
+                         f"(data in {statistics.median(changed):.0f}, one frame later {statistics.median(later):.0f}), n={len(painted)}",
+                         f"<= {GOAL_KEY_MS:.0f} ms", med / GOAL_KEY_MS))
             for title in TABS:
                 ms = tab_open_ms(page, title)
                 rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
