@@ -30,9 +30,10 @@ from .prototypes import prototype
 from .sessions import when_closed
 from .state import COMPARISONS, SessionState, create_state
 
-#: ms a slider waits for more of a drag before the state takes its value (Panel's own sliders wait 50 ms). Messages
-#: that arrive while a solve runs are merged anyway (they wait in the socket), so 10 ms still merges a drag.
-SLIDER_DEBOUNCE_MS = 10
+#: A slider's change after a quiet spell is applied at once; the next ones within this many ms of the last applied
+#: one (a drag, and what queued while it solved) are merged into one (kit.Merge). Panel's own sliders wait 50 ms
+#: before every change; a wait of 10 ms here cost every key press those 10 ms.
+SLIDER_MERGE_MS = 10
 _SPECS = {spec.name: spec for spec in PARAMETER_SPECS}
 #: The card open on a new page; the others get their rows when first opened (~250 fewer models to build and send).
 OPEN_GROUP = "Tandem / walking beam"
@@ -282,7 +283,7 @@ class Controls(pn.viewable.Viewer):
         getattr(self, method)(model, *args)
 
     def _on_slider(self, widget, apply) -> None:
-        self.kit.on_value(widget, "value", apply, debounce_ms=SLIDER_DEBOUNCE_MS)
+        self.kit.on_value(widget, "value", apply, merge_ms=SLIDER_MERGE_MS)
 
     def _bind_parameter(self, widget, name: str) -> None:
         self._on_slider(widget, lambda new: self.state.set_value(name, new))  # shown by _sync

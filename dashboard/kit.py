@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import functools
 import html
+import time
 import uuid
 from contextlib import contextmanager
 from typing import Callable
@@ -35,7 +36,7 @@ from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, Tooltip
 from .design import OfflineFast
 from .prototypes import COPYABLE
 
-__all__ = ["Kit", "Message", "looks", "markdown_html", "busy", "forget", "scratch_page"]
+__all__ = ["Kit", "Merge", "Message", "looks", "markdown_html", "busy", "forget", "scratch_page"]
 
 #: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
 _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
@@ -338,31 +339,25 @@ class Kit:
                 with set_curdoc(doc):
                     fn()
 
-    def on_value(self, model, attr: str, apply: Callable, debounce_ms: int = 0) -> None:
-        """Call ``apply(new)`` when ``model.attr`` changes; in a served page after ``debounce_ms`` (the last value).
+    def on_value(self, model, attr: str, apply: Callable, merge_ms: int = 0) -> None:
+        """Call ``apply(new)`` when ``model.attr`` changes; in a served page, changes ``merge_ms`` apart are merged.
 
-        A slider's drag sends a change per step: those that arrive within the
-        debounce are merged into one, as Panel's widgets merge theirs.
+        A change after a quiet spell is applied at once.  A slider's drag sends a change per
+        step, and more queue while one is applied (the solve holds the server): those that
+        come within ``merge_ms`` of the last applied change wait that long and are applied
+        as one, the last value (:class:`Merge`).
         """
-        pending: dict = {}
-
-        def flush(doc):
-            value = pending.pop("value")
-            with set_curdoc(doc), busy():
-                apply(value)
+        merge = Merge(lambda value: self.run(lambda: apply(value)), merge_ms,
+                      lambda fn, ms: model.document.add_timeout_callback(fn, ms))
 
         def changed(_attr, _old, new):
             doc = model.document
             if doc is None or doc.session_context is None:  # not in a served page (being built, or no server)
                 apply(new)
-                return
-            if not debounce_ms:
+            elif not merge_ms:
                 self.run(lambda: apply(new))
-                return
-            first = "value" not in pending
-            pending["value"] = new
-            if first:
-                doc.add_timeout_callback(lambda: flush(doc), debounce_ms)
+            else:
+                merge(new)
 
         model.on_change(attr, changed)
         self._bound.append(model)
@@ -371,6 +366,41 @@ class Kit:
         """Call ``fn()`` when ``button`` is clicked, as Panel runs a button's callback (:meth:`run`)."""
         button.on_event("button_click", lambda _event: self.run(fn))
         self._bound.append(button)
+
+
+class Merge:
+    """Apply values at once after a quiet spell, else merge them into one later apply (the last value).
+
+    ``merge(value)`` applies ``value`` now if the last apply ended ``wait_ms`` ago or more;
+    otherwise it keeps ``value`` and, once, asks ``schedule(fn, ms)`` to apply the kept
+    value when ``wait_ms`` have passed since the last apply ended.  ``clock()`` gives ms.
+    """
+
+    def __init__(self, apply: Callable, wait_ms: float, schedule: Callable, clock: Callable[[], float] | None = None):
+        self.apply, self.wait_ms, self.schedule = apply, wait_ms, schedule
+        self.clock = clock if clock is not None else lambda: time.monotonic() * 1e3
+        self._ended = -float("inf")  # when the last apply ended
+        self._kept: list = []  # [value] while a later apply is scheduled
+
+    def __call__(self, value) -> None:
+        if self._kept:
+            self._kept[0] = value
+            return
+        left = self._ended + self.wait_ms - self.clock()
+        if left <= 0:
+            self._run(value)
+        else:
+            self._kept.append(value)
+            self.schedule(self._flush, left)
+
+    def _flush(self) -> None:
+        self._run(self._kept.pop())
+
+    def _run(self, value) -> None:
+        try:
+            self.apply(value)
+        finally:
+            self._ended = self.clock()
 
 
 COPYABLE.add(Kit)  # a prototype's copy (dashboard.controls.sidebar_models) has its own style-sheet models

@@ -11,7 +11,7 @@ from bokeh.models import Slider, Tooltip
 from panel.io.state import set_curdoc, state as pn_state
 
 from dashboard.app import OfflineFast
-from dashboard.kit import Kit, looks
+from dashboard.kit import Kit, Merge, looks
 
 
 def _panel_model(widget) -> object:
@@ -167,3 +167,69 @@ def test_unbind_drops_the_models_callbacks():
     kit.unbind()
     slider.value = 0.9
     assert seen == [0.7] and slider._callbacks == {}
+
+
+class _Clock:
+    """A hand-moved ms clock, and a scheduler that records what it was asked to run."""
+
+    def __init__(self):
+        self.now = 0.0
+        self.scheduled: list[tuple] = []
+
+    def __call__(self) -> float:
+        return self.now
+
+    def schedule(self, fn, ms):
+        self.scheduled.append((fn, ms))
+
+
+def test_a_change_after_a_quiet_spell_is_applied_at_once_and_a_burst_as_its_last_value():
+    clock, applied = _Clock(), []
+
+    def apply(value):
+        applied.append(value)
+        clock.now += 30.0  # a solve: what comes meanwhile queues
+
+    merge = Merge(apply, 10, clock.schedule, clock)
+    merge(1)
+    assert applied == [1] and clock.scheduled == []  # a key press: no wait
+    clock.now += 2.0  # what queued during the solve arrives now, 2 ms after it ended
+    merge(2)
+    merge(3)
+    assert applied == [1] and len(clock.scheduled) == 1  # kept, one later apply asked for
+    fn, ms = clock.scheduled.pop()
+    assert ms == 8.0  # 10 ms after the last apply ended
+    clock.now += ms
+    fn()
+    assert applied == [1, 3]  # one apply, the last value
+    clock.now += 10.0  # quiet again (10 ms since that apply ended)
+    merge(4)
+    assert applied == [1, 3, 4] and clock.scheduled == []
+
+
+def test_a_failed_apply_still_counts_as_the_last_one():
+    clock, seen = _Clock(), []
+
+    def apply(value):
+        seen.append(value)
+        raise ValueError("rejected")
+
+    merge = Merge(apply, 10, clock.schedule, clock)
+    try:
+        merge(1)
+    except ValueError:
+        pass
+    merge(2)  # 0 ms later: merged, not lost
+    assert seen == [1] and len(clock.scheduled) == 1
+    fn, _ = clock.scheduled.pop()
+    try:
+        fn()
+    except ValueError:
+        pass
+    assert seen == [1, 2]
+    clock.now += 10.0
+    try:
+        merge(3)
+    except ValueError:
+        pass
+    assert seen == [1, 2, 3]
