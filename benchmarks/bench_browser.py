@@ -99,7 +99,8 @@ def key_latencies(page, presses: int) -> tuple[list[float], list[float], list[fl
         page.evaluate(PROBE_JS, "B z_ch")
         handle.focus()
         handle.press("ArrowRight")
-        page.wait_for_function("() => window.__probe.t_later !== null", timeout=30_000)
+        # polled every 50 ms, not at every frame (Playwright's default): the wait must not load the page it times
+        page.wait_for_function("() => window.__probe.t_later !== null", polling=50, timeout=30_000)
         probe = page.evaluate("() => window.__probe")
         changed.append(probe["t_change"] - probe["t_input"])
         painted.append(probe["t_paint"] - probe["t_input"])
