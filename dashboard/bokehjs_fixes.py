@@ -32,67 +32,60 @@ from __future__ import annotations
 
 __all__ = ["PAGE_JS"]
 
+#: ``fix(module, name, method, flag, make)``: ``name.prototype[method] = make(original)`` once, flagged ``flag``
+#: (read by the browser tests); if the module, class or method is not there, BokehJS is left as it is.
+_FIX_JS = """
+const fix = (module, name, method, flag, make) => {
+  try {
+    const proto = Bokeh.require(module)[name].prototype;
+    const original = proto[method];
+    if (typeof original !== "function") { throw new Error(`no ${name}.${method}`); }
+    if (!proto[flag]) { proto[method] = make(original); proto[flag] = true; }
+  } catch (err) { console.debug(`tandem-ride: BokehJS ${name}.${method} left as it is`, err); }
+};
+"""
+
 _LEGEND_JS = """
-try {
-  const View = Bokeh.require("models/annotations/legend").LegendView;
-  const follow = View.prototype.on_transitive_change;
-  if (typeof follow !== "function") { throw new Error("no LegendView.on_transitive_change"); }
-  if (!View.prototype._follows_items_only) {
-    View.prototype.on_transitive_change = function (property, fn, options) {
-      if (property !== this.model.properties.items) { return follow.call(this, property, fn, options); }
-      // the items and the renderers they name; connected once each (a slot connected while its own
-      // signal is emitted would be called again in that emit)
-      let models = new Set();
-      const slot = () => { track(); fn(); };
-      const track = () => {
-        const now = new Set(this.model.items.flatMap((item) => [item, ...item.renderers]));
-        for (const model of models) { if (!now.has(model)) { this.disconnect(model.change, slot); } }
-        for (const model of now) { if (!models.has(model)) { this.connect(model.change, slot); } }
-        models = now;
-      };
-      track();
-      this.on_change(property, slot);
+fix("models/annotations/legend", "LegendView", "on_transitive_change", "_follows_items_only", (follow) =>
+  function (property, fn, options) {
+    if (property !== this.model.properties.items) { return follow.call(this, property, fn, options); }
+    // the items and the renderers they name; connected once each (a slot connected while its own
+    // signal is emitted would be called again in that emit)
+    let models = new Set();
+    const slot = () => { track(); fn(); };
+    const track = () => {
+      const now = new Set(this.model.items.flatMap((item) => [item, ...item.renderers]));
+      for (const model of models) { if (!now.has(model)) { this.disconnect(model.change, slot); } }
+      for (const model of now) { if (!models.has(model)) { this.connect(model.change, slot); } }
+      models = now;
     };
-    View.prototype._follows_items_only = true;
-  }
-} catch (err) { console.debug("tandem-ride: BokehJS legends left as they are", err); }
+    track();
+    this.on_change(property, slot);
+  });
 """
 
 _STYLES_JS = """
-try {
-  const sheet = Bokeh.require("core/dom").InlineStyleSheet.prototype;
-  if (typeof sheet._update !== "function") { throw new Error("no InlineStyleSheet._update"); }
-  if (!sheet._writes_changes_only) {
-    sheet._update = function (css) { if (this.el.textContent !== css) { this.el.textContent = css; } };
-    sheet._writes_changes_only = true;
-  }
-} catch (err) { console.debug("tandem-ride: BokehJS style sheets left as they are", err); }
+fix("core/dom", "InlineStyleSheet", "_update", "_writes_changes_only", () =>
+  function (css) { if (this.el.textContent !== css) { this.el.textContent = css; } });
 """
 
 _PLACES_JS = """
-try {
-  const View = Bokeh.require("models/renderers/renderer").RendererView;
-  const place = View.prototype.update_position;
-  if (typeof place !== "function") { throw new Error("no RendererView.update_position"); }
-  if (!View.prototype._placed_inline) {
-    View.prototype.update_position = function () {
-      const { bbox } = this;
-      if (this.panel != null || bbox == null || !bbox.is_valid) {  // Bokeh's own way (a side panel's, or hidden)
-        if (this._inline_place) { this.el.style.cssText = ""; this._inline_place = false; }
-        return place.call(this);
-      }
-      if (!this._inline_place) { this.position.replace(""); this._inline_place = true; }
-      const { style } = this.el;
-      style.position = "absolute";
-      style.left = `${bbox.left}px`;
-      style.top = `${bbox.top}px`;
-      style.width = `${bbox.width}px`;
-      style.height = `${bbox.height}px`;
-    };
-    View.prototype._placed_inline = true;
-  }
-} catch (err) { console.debug("tandem-ride: BokehJS renderers placed as they were", err); }
+fix("models/renderers/renderer", "RendererView", "update_position", "_placed_inline", (place) =>
+  function () {
+    const { bbox } = this;
+    if (this.panel != null || bbox == null || !bbox.is_valid) {  // Bokeh's own way (a side panel's, or hidden)
+      if (this._inline_place) { this.el.style.cssText = ""; this._inline_place = false; }
+      return place.call(this);
+    }
+    if (!this._inline_place) { this.position.replace(""); this._inline_place = true; }
+    const { style } = this.el;
+    style.position = "absolute";
+    style.left = `${bbox.left}px`;
+    style.top = `${bbox.top}px`;
+    style.width = `${bbox.width}px`;
+    style.height = `${bbox.height}px`;
+  });
 """
 
 #: The page's script (after BokehJS's own, before the document is embedded): the three fixes.
-PAGE_JS = _LEGEND_JS + _STYLES_JS + _PLACES_JS
+PAGE_JS = "{" + _FIX_JS + _LEGEND_JS + _STYLES_JS + _PLACES_JS + "}"  # a block: ``fix`` stays the script's own
