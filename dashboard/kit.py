@@ -348,13 +348,13 @@ class Kit:
         as one, the last value (:class:`Merge`).
         """
         merge = Merge(lambda value: self.run(lambda: apply(value)), merge_ms,
-                      lambda fn, ms: model.document.add_timeout_callback(fn, ms))
+                      lambda fn, ms: model.document.add_timeout_callback(fn, ms)) if merge_ms else None
 
         def changed(_attr, _old, new):
             doc = model.document
             if doc is None or doc.session_context is None:  # not in a served page (being built, or no server)
                 apply(new)
-            elif not merge_ms:
+            elif merge is None:
                 self.run(lambda: apply(new))
             else:
                 merge(new)
@@ -366,6 +366,9 @@ class Kit:
         """Call ``fn()`` when ``button`` is clicked, as Panel runs a button's callback (:meth:`run`)."""
         button.on_event("button_click", lambda _event: self.run(fn))
         self._bound.append(button)
+
+
+_NOTHING = object()
 
 
 class Merge:
@@ -380,21 +383,22 @@ class Merge:
         self.apply, self.wait_ms, self.schedule = apply, wait_ms, schedule
         self.clock = clock if clock is not None else lambda: time.monotonic() * 1e3
         self._ended = -float("inf")  # when the last apply ended
-        self._kept: list = []  # [value] while a later apply is scheduled
+        self._kept = _NOTHING  # the value a scheduled apply will take
 
     def __call__(self, value) -> None:
-        if self._kept:
-            self._kept[0] = value
+        scheduled = self._kept is not _NOTHING
+        self._kept = value
+        if scheduled:
             return
         left = self._ended + self.wait_ms - self.clock()
         if left <= 0:
-            self._run(value)
+            self._flush()
         else:
-            self._kept.append(value)
             self.schedule(self._flush, left)
 
     def _flush(self) -> None:
-        self._run(self._kept.pop())
+        value, self._kept = self._kept, _NOTHING
+        self._run(value)
 
     def _run(self, value) -> None:
         try:
