@@ -398,9 +398,6 @@ class Merge:
 
     def _flush(self) -> None:
         value, self._kept = self._kept, _NOTHING
-        self._run(value)
-
-    def _run(self, value) -> None:
         try:
             self.apply(value)
         finally:

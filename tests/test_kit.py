@@ -6,6 +6,7 @@ import gc
 import weakref
 
 import panel as pn
+import pytest
 from bokeh.document import Document
 from bokeh.models import Slider, Tooltip
 from panel.io.state import set_curdoc, state as pn_state
@@ -215,21 +216,15 @@ def test_a_failed_apply_still_counts_as_the_last_one():
         raise ValueError("rejected")
 
     merge = Merge(apply, 10, clock.schedule, clock)
-    try:
+    with pytest.raises(ValueError):
         merge(1)
-    except ValueError:
-        pass
     merge(2)  # 0 ms later: merged, not lost
     assert seen == [1] and len(clock.scheduled) == 1
     fn, _ = clock.scheduled.pop()
-    try:
+    with pytest.raises(ValueError):
         fn()
-    except ValueError:
-        pass
     assert seen == [1, 2]
     clock.now += 10.0
-    try:
+    with pytest.raises(ValueError):
         merge(3)
-    except ValueError:
-        pass
     assert seen == [1, 2, 3]
