@@ -448,12 +448,22 @@ def shared_parameters(values: dict[str, float]) -> TruckParameters:
     return _shared_parameters(key)
 
 
+class _ReadOnlyTruckParameters(TruckParameters):
+    """TruckParameters whose values are set once, by the constructor: :func:`shared_parameters`' instances.
+
+    Constant at class level: marking an instance's parameters constant would copy all of
+    them into the instance (~2 ms, three times a cold construction).
+    """
+
+
+for _spec in PARAMETER_SPECS:
+    _ReadOnlyTruckParameters.param.add_parameter(_spec.name, _SpecNumber(_spec, constant=True))
+del _spec
+
+
 @functools.lru_cache(maxsize=64)
 def _shared_parameters(items: tuple) -> TruckParameters:
-    parameters = TruckParameters(**dict(items))
-    for spec in PARAMETER_SPECS:
-        parameters.param[spec.name].constant = True
-    return parameters
+    return _ReadOnlyTruckParameters(**dict(items))
 
 
 _DEFAULTS = {spec.name: spec.default for spec in PARAMETER_SPECS}

@@ -310,6 +310,11 @@ def static_deflection(m: Matrices) -> tuple[np.ndarray, np.ndarray]:
     return q, forces
 
 
+def _batched(row: np.ndarray, batch: tuple[int, ...]) -> np.ndarray:
+    """``row`` (..., k) given the batch shape in front; one design's rows stay as they are (broadcasting ~87 rows costs ~1 ms)."""
+    return np.broadcast_to(row, batch + row.shape[-1:]) if batch else row
+
+
 def build_outputs(dofs, matrices: Matrices, values, A: np.ndarray, B: np.ndarray, Minv_C_u: np.ndarray) -> OutputSet:
     """The named outputs y = C x + D u + E u̇ of a model, or of a batch of designs.
 
@@ -324,7 +329,7 @@ def build_outputs(dofs, matrices: Matrices, values, A: np.ndarray, B: np.ndarray
     rows: list[tuple[str, str, str, np.ndarray, np.ndarray, np.ndarray]] = []
 
     def add(name, unit, doc, c, d=zeros_u, e=zeros_u):
-        rows.append((name, unit, doc, *(np.broadcast_to(np.asarray(x, float), batch + np.shape(x)[-1:]) for x in (c, d, e))))
+        rows.append((name, unit, doc, *(_batched(np.asarray(x, float), batch) for x in (c, d, e))))
 
     eye = np.eye(n)
     zeros_n = np.zeros(batch + (n,))
@@ -384,7 +389,6 @@ def build_outputs(dofs, matrices: Matrices, values, A: np.ndarray, B: np.ndarray
     )
 
 
-@single_blas_thread
 def build_model(parameters: TruckParameters | None = None, variant: str = "9dof") -> TruckModel:
     """Build one of the half-truck variants.
 
@@ -405,10 +409,15 @@ def build_model(parameters: TruckParameters | None = None, variant: str = "9dof"
         For an unknown variant or a parameter combination the model cannot
         represent (the message names the parameter and its allowed range).
     """
+    parameters = TruckParameters() if parameters is None else parameters
+    return _model_of(parameters.values(), variant)
+
+
+@single_blas_thread
+def _model_of(values: dict[str, float], variant: str) -> TruckModel:
+    """:func:`build_model` of a ``{name: value}`` set (checked here as the parameters' constructor checks it)."""
     if variant not in VARIANTS:
         raise ValueError(f"unknown variant {variant!r}; choose one of {', '.join(VARIANT_NAMES)}")
-    parameters = TruckParameters() if parameters is None else parameters
-    values = parameters.values()
     check_values(values, variant)
     spec = VARIANTS[variant]
     return TruckModel(values, spec, assemble(spec.elements, spec.dofs, values))
@@ -427,4 +436,4 @@ def shared_model(parameters: TruckParameters, variant: str = "9dof") -> TruckMod
 
 @functools.lru_cache(maxsize=64)
 def _shared_model(variant: str, values: tuple) -> TruckModel:
-    return build_model(TruckParameters(**dict(values)), variant)
+    return _model_of(dict(values), variant)  # the values of a TruckParameters: no second one to build
