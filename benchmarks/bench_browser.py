@@ -21,6 +21,7 @@ median printed against the issue's goal:
 
     python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 CSV exports
     python benchmarks/bench_browser.py --presses 41 --csv 0 --maps 0
+    python benchmarks/bench_browser.py --presses 21 --csv 0 --maps 0 --tabs 0 --app /tmp/old/dashboard/app.py  # A/B
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from pathlib import Path
 from playwright.sync_api import sync_playwright
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_serve import PanelServer  # noqa: E402
+from bench_serve import APP, PanelServer  # noqa: E402
 
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 GOAL_KEY_MS = 150.0
@@ -173,10 +174,12 @@ def main() -> int:
     parser.add_argument("--presses", type=int, default=21)
     parser.add_argument("--csv", type=int, default=3, help="CSV exports (0: none)")
     parser.add_argument("--maps", type=int, default=3, help="Design study 40x40 maps (0: none)")
+    parser.add_argument("--tabs", type=int, default=1, help="open each tab once (0: no tabs)")
+    parser.add_argument("--app", default=str(APP), help="the app file to serve (default dashboard/app.py), e.g. an older commit's")
     args = parser.parse_args()
     exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
     os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
-    server = PanelServer(extra=("--static-dirs", f"exports={exports}"))
+    server = PanelServer(app=Path(args.app), extra=("--static-dirs", f"exports={exports}"))
     rows = []
     try:
         server.wait_listening()
@@ -192,7 +195,7 @@ def main() -> int:
             rows.append(("key press -> plot painted (k_Ls)", f"median {med:.0f} ms, p90 {sorted(painted)[int(0.9 * (len(painted) - 1))]:.0f} ms "
                          f"(data in {statistics.median(changed):.0f}, one frame later {statistics.median(later):.0f}), n={len(painted)}",
                          f"<= {GOAL_KEY_MS:.0f} ms", med / GOAL_KEY_MS))
-            for title in TABS:
+            for title in TABS if args.tabs else ():
                 ms = tab_open_ms(page, title)
                 rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
             if args.maps:
