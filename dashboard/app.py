@@ -22,7 +22,7 @@ from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
 from dashboard.kit import Kit, Message, looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
-from dashboard.sessions import prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
+from dashboard.sessions import local_style_sheets, prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.state import SessionState, create_state  # noqa: E402
 from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
@@ -206,7 +206,7 @@ def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     if doc is None:
         return create_app().servable(title=title)
     # Bokeh walks the whole model graph after every root it adds (~10 for the template): walk it once
-    with doc.models.freeze():
+    with local_style_sheets(doc), doc.models.freeze():
         page = create_app().servable(title=title)
     busy.attach(doc, page.busy_indicator)  # its spinner turns for this session's work only (Panel's turns for every session's)
     return page

@@ -27,6 +27,7 @@ touches a live session, nor an object that another live document also shows.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import functools
 import gc
 import json
@@ -37,6 +38,7 @@ import weakref
 from typing import Any, Callable
 
 from bokeh.settings import settings as bokeh_settings
+from panel.io.resources import get_dist_path, patch_model_css
 from panel.io.state import state as pn_state
 from panel.links import Callback
 from panel.viewable import Viewable
@@ -45,7 +47,7 @@ from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
 
 from dashboard import busy, fast_bokeh, page_resources
 
-__all__ = ["prepare_process", "release", "track", "tracked", "when_closed"]
+__all__ = ["local_style_sheets", "prepare_process", "release", "track", "tracked", "when_closed"]
 
 log = logging.getLogger(__name__)
 
@@ -275,6 +277,31 @@ def when_closed(owner, method: str) -> None:
             getattr(alive, method)()
 
     doc.on_session_destroyed(closed)
+
+
+@contextlib.contextmanager
+def local_style_sheets(doc):
+    """Build a session's page inside this: its style sheets are this server's files, however the session began.
+
+    Panel's models name their CSS files on Panel's CDN, and Panel points them at the
+    server's copies when it renders the session's HTML page.  A page that connects its
+    websocket after the session's unused lifetime (Bokeh's ``--unused-session-lifetime``,
+    15 s: a slow laptop on a crowded classroom network) finds its session discarded, and
+    Bokeh builds a new one for the websocket, with no page rendered: every style sheet then
+    stayed on the CDN, which an offline classroom cannot reach (a page without Panel's
+    styles and 13 failed requests).  Here the server's address is the document's from the
+    start (so a tab built later has it too), and a session built for a websocket has its
+    page's sheets pointed at the server as Panel's page rendering would.
+    """
+    variables = doc._template_variables
+    variables.setdefault("dist_url", get_dist_path())  # Panel's own choice (its page rendering sets the same)
+    yield
+    request = getattr(doc.session_context, "request", None)
+    if str(getattr(request, "path", "")).endswith("/ws"):
+        log.warning("session %s built again for its websocket: its page connected after --unused-session-lifetime "
+                    "(a busy server builds each such page twice)", doc.session_context.id)
+        for root in doc.roots:
+            patch_model_css(root, dist_url=variables["dist_url"])
 
 
 _PREPARED = False

@@ -5,6 +5,7 @@ The page is driven through its real controls; see test_dashboard_browser.py for 
 
 from __future__ import annotations
 
+import json
 import re
 from urllib.parse import parse_qs, urlparse
 
@@ -182,3 +183,41 @@ def test_a_closed_parameter_card_opens_with_working_sliders(page: Page, server):
     wait_for_new_checksum(page, "B z_w3", before)
     watch.check()
     assert_clean_log(server)
+
+
+#: Makes the page's websocket ask for the session of a token (``%`` a JSON string) instead of its own.
+OUTLIVED_JS = """(() => {
+  const token = %s, Native = window.WebSocket;
+  window.WebSocket = function (url, protocols) { return new Native(url, [protocols[0], token]); };
+  Object.assign(window.WebSocket, Native);
+  window.WebSocket.prototype = Native.prototype;
+})()"""
+#: The URL of every style sheet the page's document names.
+SHEET_URLS_JS = """() => [...Bokeh.documents[0].all_models].filter((m) => m.type === 'ImportedStyleSheet').map((m) => m.url)"""
+
+
+def test_a_page_that_outlived_its_session_gets_a_whole_page_from_this_server(page: Page, server):
+    """A page that connects after its session's unused lifetime (a slow laptop on a crowded classroom network) finds its
+    session discarded, and Bokeh builds one for its websocket with no page rendered.  That page too is styled from this
+    server (it named Panel's CDN: an offline classroom got a page without Panel's styles and 13 failed requests)."""
+    from bokeh.util.token import generate_jwt_token, generate_session_id
+
+    session_id = generate_session_id()
+    token = generate_jwt_token(session_id)  # a session the server has never built: as one it has discarded
+
+    # the page's websocket asks for that session (BokehJS sends its token as the second subprotocol)
+    page.add_init_script(OUTLIVED_JS % json.dumps(token))
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    assert f"session {session_id} built again for its websocket" in server.log_text()
+    urls = page.evaluate(SHEET_URLS_JS)
+    assert urls and not [u for u in urls if urlparse(u).scheme in ("http", "https")], [u for u in urls if "//" in u][:5]
+    a0 = checksum(page, "A z_ch")
+    press_slider(page, "bump height", "ArrowRight", 2)  # and it works as any page
+    wait_for_new_checksum(page, "A z_ch", a0)
+    page.locator(".bk-tab", has_text=re.compile("^Modes$")).click()  # a tab built now names the server's files too
+    wait_server_idle(page)
+    urls = page.evaluate(SHEET_URLS_JS)
+    assert not [u for u in urls if urlparse(u).scheme in ("http", "https")], [u for u in urls if "//" in u][:5]
+    watch.check()
