@@ -179,7 +179,10 @@ def main() -> int:
     args = parser.parse_args()
     exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
     os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
-    server = PanelServer(app=Path(args.app), extra=("--static-dirs", f"exports={exports}"))
+    # Bokeh's own session lifetime, as `make run` serves: a page's websocket may come seconds after its GET in a slow
+    # hour, and a session discarded by then is built again for it (until 2026-12-22 the pages measured here were
+    # such, built with a 500 ms lifetime: without Panel's style sheets, which named its CDN)
+    server = PanelServer(app=Path(args.app), lifetime_ms=15_000, extra=("--static-dirs", f"exports={exports}"))
     rows = []
     try:
         server.wait_listening()

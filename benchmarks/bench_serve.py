@@ -25,8 +25,9 @@ Phases (numbers are the server process tree's, via psutil):
    receiving the new data of the "A z_ch" time trace; p50 / p95.
 
 The server runs with ``--check-unused-sessions 500 --unused-session-lifetime 500``
-(Bokeh's defaults, 17 s and 15 s, only delay the discard of a closed session)
-and ``--rest-session-info``: ``/rest/session_info`` reports the live sessions, so
+(Bokeh's defaults, 17 s and 15 s, would delay each wait for the discard of closed
+sessions; a session whose websocket comes later than that after its GET is built
+again, and the benchmark then says how many were) and ``--rest-session-info``: ``/rest/session_info`` reports the live sessions, so
 the benchmark waits for the server's own cleanup instead of sleeping.
 
     python benchmarks/bench_serve.py                  # 30 + 30 + 30 sessions: ~90 x (session cost + 0.5 s) + 1 min
@@ -74,6 +75,9 @@ REFERENCE_NOMINAL_MS = 97.0
 SLIDER_TITLE = "speed v [m/s]"  # Controls' speed slider (state.speed)
 TRACE = "A z_ch"  # a time-response renderer: its data source gets the new result
 MAX_MESSAGE = 200 * 1024 * 1024
+#: What the server logs for a session built again because its websocket came after its unused lifetime
+#: (dashboard.sessions.local_style_sheets).
+REBUILT = "built again for its websocket"
 PROTOCOL = Protocol()
 
 
@@ -501,6 +505,10 @@ async def run(args) -> int:
         print(f"{'measure':<36} {'measured':<44} {'goal':<18} {'ratio':>6}  verdict")
         for name, measured, goal, ratio, ok in rows:
             print(f"{name:<36} {measured:<44} {goal:<18} {ratio:6.2f}  {verdict(ok)}")
+        rebuilt = server.log_text().count(REBUILT)
+        if rebuilt:
+            print(f"{rebuilt} sessions were built twice (their websocket came after --unused-session-lifetime "
+                  f"{args.lifetime_ms} ms): the CPU and load figures include those second builds")
         print(f"(total {time.perf_counter() - started:.0f} s; load average after {os.getloadavg()[0]:.2f})")
         return 0 if all(ok for *_, ok in rows) else 1
     finally:
