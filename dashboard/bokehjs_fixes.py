@@ -1,4 +1,4 @@
-"""Three BokehJS 3.9 repaint costs, fixed by a script of the page run before its document is built.
+"""Four BokehJS 3.9 repaint costs, fixed by a script of the page run before its document is built.
 
 A slider update changes ~20 traces in ~10 plots, and BokehJS then did far more than
 draw them (measured with Chromium's profiler on the served page):
@@ -21,6 +21,16 @@ draw them (measured with Chromium's profiler on the served page):
   recalculated the page's styles again.  A renderer drawn in a plot's frame (not in a
   side panel) is placed by its element's inline style instead (the same box), which
   invalidates that element alone.
+
+- **CSS variables looked up for every visual.**  Every line, fill and text property a
+  plot paints is first looked up as a CSS variable (``--bk-line-color``, ...) on its
+  view's element, ``getComputedStyle(el).getPropertyValue``: ~2,900 look-ups per update,
+  ~1,350 of them distinct, each forcing the style recalculation a DOM change before it
+  left.  No style sheet of Bokeh, Panel or this dashboard defines a ``--bk-`` variable
+  (``tests/test_page_resources.py``, and the served page in ``tests/browser``), so
+  every look-up found nothing: it now finds nothing at once, and the models' values
+  apply as before.  Measured in one page, updates alternated with and without it: the
+  repaint ~10-16 ms shorter (57-75 → 47-59 ms).
 
 Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as it
 is (a console debug message): a newer BokehJS loses the speed, not the page.
@@ -87,5 +97,10 @@ fix("models/renderers/renderer", "RendererView", "update_position", "_placed_inl
   });
 """
 
-#: The page's script (after BokehJS's own, before the document is embedded): the three fixes.
-PAGE_JS = "{" + _FIX_JS + _LEGEND_JS + _STYLES_JS + _PLACES_JS + "}"  # a block: ``fix`` stays the script's own
+_CSS_VARIABLES_JS = """
+fix("core/visuals/visual", "VisualProperties", "_get_css_value", "_reads_no_css_variables", () =>
+  function () { return ""; });  // what the look-up found: no style on the page defines a --bk- variable
+"""
+
+#: The page's script (after BokehJS's own, before the document is embedded): the four fixes.
+PAGE_JS = "{" + _FIX_JS + _LEGEND_JS + _STYLES_JS + _PLACES_JS + _CSS_VARIABLES_JS + "}"  # a block: ``fix`` stays the script's own

@@ -46,3 +46,40 @@ def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatc
         monkeypatch.setitem(has_props._default_resolver._known_models, "tests.Later", Div)
         later = page_bundle(doc.roots, resources)
         assert later is not first and _fields(later, ours=True) == _fields(bundle_resources(doc.roots, resources))
+
+
+def test_no_style_of_the_page_defines_a_bokeh_css_variable():
+    """The page's script stops BokehJS looking every visual property up as a CSS variable (``--bk-line-color`` ...,
+    dashboard.bokehjs_fixes): right only while no style the page loads defines one.  Every style of a page with all
+    its tabs built is read: its models' style sheets (their text, and Panel's CSS files they name), their inline
+    styles and the page's own CSS files."""
+    from pathlib import Path
+    from urllib.parse import urlparse
+
+    from bokeh.models import ImportedStyleSheet, InlineStyleSheet
+
+    from dashboard.app import TABS, App
+
+    doc = Document()
+    with set_curdoc(doc):
+        app = App()
+        for _, attr, _ in TABS:
+            app.view(attr)
+        app.template().server_doc(doc)
+        bundle = page_bundle(doc.roots, Resources(mode="server", root_url="/"))
+    texts, files = [], {getattr(f, "url", f) for f in bundle.css_files}
+    for model in doc.models:
+        for sheet in getattr(model, "stylesheets", None) or ():
+            if isinstance(sheet, ImportedStyleSheet):
+                files.add(sheet.url)
+            else:
+                texts.append(sheet.css if isinstance(sheet, InlineStyleSheet) else str(sheet))
+        styles = getattr(model, "styles", None) or {}
+        texts.extend(f"{k}: {v}" for k, v in (styles if isinstance(styles, dict) else styles.properties_with_values()).items())
+    dist = Path(pn.__file__).parent / "dist"
+    for url in files:  # Panel's files, named on its CDN or on this server
+        path = urlparse(str(url)).path
+        local = path.split("extensions/panel/", 1)[1] if "extensions/panel/" in path else path.split("/dist/", 1)[1]
+        texts.append((dist / local).read_text())
+    assert len(files) >= 10 and len(texts) >= 100, (len(files), len(texts))
+    assert not [t[:200] for t in texts if "--bk-" in t]

@@ -350,7 +350,8 @@ LEGENDS_JS = """(mark) => {
   const proto = (path, name) => Bokeh.require(path)[name].prototype;
   out.fixes = [proto('models/annotations/legend', 'LegendView')._follows_items_only === true,
                proto('core/dom', 'InlineStyleSheet')._writes_changes_only === true,
-               proto('models/renderers/renderer', 'RendererView')._placed_inline === true];
+               proto('models/renderers/renderer', 'RendererView')._placed_inline === true,
+               proto('core/visuals/visual', 'VisualProperties')._reads_no_css_variables === true];
   for (const m of d.all_models) {
     if (!m.toolbar || !Array.isArray(m.renderers) || !m.renderers.some((r) => /^[AB] /.test(r.name || ''))) continue;
     const view = Bokeh.index.find_one(m);
@@ -369,6 +370,22 @@ LEGENDS_JS = """(mark) => {
   }
   return out;
 }"""
+#: Every style of the served page, in the document and in every shadow root (sheets' rules and inline styles): how
+#: many, and those naming a --bk- CSS variable.
+PAGE_STYLES_JS = """() => {
+  const texts = [];
+  const read = (root) => {
+    for (const sheet of [...root.styleSheets, ...(root.adoptedStyleSheets || [])]) {
+      try { for (const rule of sheet.cssRules) texts.push(rule.cssText); } catch (err) { texts.push(`unread ${sheet.href}`); }
+    }
+    for (const el of root.querySelectorAll('*')) {
+      if (el.getAttribute('style')) texts.push(el.getAttribute('style'));
+      if (el.shadowRoot) read(el.shadowRoot);
+    }
+  };
+  read(document);
+  return {texts: texts.length, bk: texts.filter((t) => t.includes('--bk-') || t.startsWith('unread')).slice(0, 5)};
+}"""
 #: A click on the first item of the chassis-bounce legend, as a user's (the legend listens to pointerdown).
 LEGEND_CLICK_JS = """() => {
   const d = Bokeh.documents[0], r = d.get_model_by_name('A z_ch');
@@ -381,14 +398,17 @@ LEGEND_CLICK_JS = """() => {
 
 def test_an_update_repaints_without_rebuilding_legends_or_rewriting_styles(page: Page, server):
     """BokehJS's repaint rebuilt every legend when any trace changed, rewrote each plot's <style> with the text it held,
-    and placed each line's element through a <style> of its own (each a style recalculation): the page's script
-    (dashboard.bokehjs_fixes) keeps a legend's items unless they change, writes no unchanged style and places a line by
-    its inline style.  The legends still follow their items: renamed with the variant, and a click still hides a line."""
+    placed each line's element through a <style> of its own (each a style recalculation) and looked every visual
+    property up as a CSS variable: the page's script (dashboard.bokehjs_fixes) keeps a legend's items unless they
+    change, writes no unchanged style, places a line by its inline style and looks up no CSS variable (no style of
+    the page defines one).  The legends still follow their items: renamed with the variant, and a click still hides a line."""
     watch = PageWatch(page)
     open_dashboard(page, server.url)
     wait_server_idle(page)
     first = page.evaluate(LEGENDS_JS, True)
-    assert first["fixes"] == [True, True, True], first["fixes"]
+    assert first["fixes"] == [True, True, True, True], first["fixes"]
+    styles = page.evaluate(PAGE_STYLES_JS)
+    assert styles["texts"] > 100 and styles["bk"] == [], styles  # so a --bk- CSS variable look-up finds nothing
     assert len(first["legends"]) == 7 and all(legend["kept"] == len(legend["labels"]) > 0 for legend in first["legends"])
     page.evaluate(STYLE_WRITES_JS)
     old = checksum(page, "A z_ch")
