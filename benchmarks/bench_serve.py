@@ -75,7 +75,8 @@ REFERENCE_NOMINAL_MS = 97.0
 SLIDER_TITLE = "speed v [m/s]"  # Controls' speed slider (state.speed)
 TRACE = "A z_ch"  # a time-response renderer: its data source gets the new result
 MAX_MESSAGE = 200 * 1024 * 1024
-#: What the server logs for a session built again because its websocket came after its unused lifetime
+#: What the server logs for a session built again for its websocket: it came after the session's unused
+#: lifetime, or reached another process of --num-procs than the page's request
 #: (dashboard.sessions.local_style_sheets).
 REBUILT = "built again for its websocket"
 PROTOCOL = Protocol()
@@ -508,7 +509,8 @@ async def run(args) -> int:
         rebuilt = server.log_text().count(REBUILT)
         if rebuilt:
             print(f"{rebuilt} sessions were built twice (their websocket came after --unused-session-lifetime "
-                  f"{args.lifetime_ms} ms): the CPU and load figures include those second builds")
+                  f"{args.lifetime_ms} ms, or reached another process than their page): the CPU and load figures "
+                  "include those second builds")
         print(f"(total {time.perf_counter() - started:.0f} s; load average after {os.getloadavg()[0]:.2f})")
         return 0 if all(ok for *_, ok in rows) else 1
     finally:

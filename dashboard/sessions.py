@@ -289,7 +289,9 @@ def local_style_sheets(doc):
     15 s: a slow laptop on a crowded classroom network) finds its session discarded, and
     Bokeh builds a new one for the websocket, with no page rendered: every style sheet then
     stayed on the CDN, which an offline classroom cannot reach (a page without Panel's
-    styles and 13 failed requests).  Here the server's address is the document's from the
+    styles and 13 failed requests).  So does a websocket that reaches another process of
+    ``--num-procs`` than the page's request did (the processes share one socket, and the
+    session lives in the first).  Here the server's address is the document's from the
     start (so a tab built later has it too), and a session built for a websocket has its
     page's sheets pointed at the server as Panel's page rendering would.
     """
@@ -298,8 +300,8 @@ def local_style_sheets(doc):
     yield
     request = getattr(doc.session_context, "request", None)
     if str(getattr(request, "path", "")).endswith("/ws"):
-        log.warning("session %s built again for its websocket: its page connected after --unused-session-lifetime "
-                    "(a busy server builds each such page twice)", doc.session_context.id)
+        log.warning("session %s built again for its websocket: its page connected after --unused-session-lifetime, "
+                    "or to another process of --num-procs (each such page is built twice)", doc.session_context.id)
         for root in doc.roots:
             patch_model_css(root, dist_url=variables["dist_url"])
 

@@ -197,22 +197,26 @@ SHEET_URLS_JS = """() => [...Bokeh.documents[0].all_models].filter((m) => m.type
 
 
 def test_a_page_that_outlived_its_session_gets_a_whole_page_from_this_server(page: Page, server):
-    """A page that connects after its session's unused lifetime (a slow laptop on a crowded classroom network) finds its
-    session discarded, and Bokeh builds one for its websocket with no page rendered.  That page too is styled from this
-    server (it named Panel's CDN: an offline classroom got a page without Panel's styles and 13 failed requests)."""
+    """A page that connects after its session's unused lifetime (a slow laptop on a crowded classroom network), or
+    whose websocket reaches another process of ``--num-procs``, finds no session, and Bokeh builds one for its websocket
+    with no page rendered.  That page too is styled from this server (it named Panel's CDN: an offline classroom got a
+    page without Panel's styles and 13 failed requests), and opens the link's configuration."""
     from bokeh.util.token import generate_jwt_token, generate_session_id
 
     session_id = generate_session_id()
-    token = generate_jwt_token(session_id)  # a session the server has never built: as one it has discarded
+    # a session the server has never built, as one it has discarded; Bokeh's token carries the page's query
+    token = generate_jwt_token(session_id, extra_payload={"arguments": {"speed": [b"7.5"], "variant_a": [b"9dof-paper"]}})
 
     # the page's websocket asks for that session (BokehJS sends its token as the second subprotocol)
     page.add_init_script(OUTLIVED_JS % json.dumps(token))
     watch = PageWatch(page)
-    open_dashboard(page, server.url)
+    open_dashboard(page, server.url + "?speed=7.5&variant_a=9dof-paper")
     wait_server_idle(page)
     assert f"session {session_id} built again for its websocket" in server.log_text()
     urls = page.evaluate(SHEET_URLS_JS)
     assert urls and not [u for u in urls if urlparse(u).scheme in ("http", "https")], [u for u in urls if "//" in u][:5]
+    expect(slider(page, "speed v").locator(".bk-slider-title")).to_have_text(re.compile(r"^speed v \[m/s\]: 7\.50?$"))
+    expect(page.get_by_role("button", name="A: 9dof-paper", exact=True)).to_be_visible()
     a0 = checksum(page, "A z_ch")
     press_slider(page, "bump height", "ArrowRight", 2)  # and it works as any page
     wait_for_new_checksum(page, "A z_ch", a0)
