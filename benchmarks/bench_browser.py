@@ -14,7 +14,8 @@ median printed against the issue's goal:
   next frame's callbacks run after it is committed.  Until 2026-12-22 the figure was
   taken one frame later still (two frames after the one that saw the data), printed
   beside it as "one frame later";
-- tab opening: a click on a tab header until its plots are drawn and the server is idle;
+- tab opening: from the click on a tab header to the last plot paint before the server is idle (until 2026-12-22
+  to the busy spinner going off, which Panel keeps on for 500 ms at least: printed beside it);
 - the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser;
 - the Design study's default 40x40 map (3,200 evaluations): from the Run click to the "Done" status
   in the browser (sent right after the map's data).
@@ -115,8 +116,27 @@ def tab(page, title: str):
     return page.locator(".bk-tab", has_text=re.compile("^" + re.escape(title) + "$"))
 
 
-def tab_open_ms(page, title: str) -> float:
+#: Records the time of the page's next mousedown (the click) and of every plot paint from now on (a figure's
+#: ``_actual_paint``, patched once on its view class)
+PAINTS_JS = """() => {
+  window.__paints = []; window.__t_click = null;
+  document.addEventListener('mousedown', () => { window.__t_click = performance.now(); }, {capture: true, once: true});
+  if (window.__paint_hooked) return;
+  const views = []; const walk = (v) => { views.push(v); for (const c of (v.children_views ? v.children_views() : [])) walk(c); };
+  for (const v of Object.values(Bokeh.index)) walk(v);
+  let proto = Object.getPrototypeOf(views.find((v) => v.model.type === 'Figure'));
+  while (!Object.prototype.hasOwnProperty.call(proto, '_actual_paint')) proto = Object.getPrototypeOf(proto);
+  const paint = proto._actual_paint;
+  proto._actual_paint = function (...args) { const r = paint.apply(this, args); window.__paints.push(performance.now()); return r; };
+  window.__paint_hooked = true;
+}"""
+
+
+def tab_open_ms(page, title: str) -> tuple[float, float, int]:
+    """Click -> the tab's last plot paint before the server is done (ms), click -> the busy spinner off (ms; Panel
+    keeps it on for 500 ms at least), and the plot paints between."""
     page.locator(".bk-Figure").evaluate_all(MARK_JS)
+    page.evaluate(PAINTS_JS)
     t0 = time.perf_counter()
     tab(page, title).click()
     while not page.locator(".bk-Figure:visible").evaluate_all(NEW_DRAWN_JS):
@@ -125,7 +145,9 @@ def tab_open_ms(page, title: str) -> float:
         page.wait_for_timeout(10)
     page.wait_for_function(IDLE_JS, timeout=60_000)
     page.wait_for_function(READY_JS, timeout=60_000)
-    return 1e3 * (time.perf_counter() - t0)
+    spinner_off = 1e3 * (time.perf_counter() - t0)
+    clicked, paints = page.evaluate("() => [window.__t_click, window.__paints]")
+    return max(paints) - clicked, spinner_off, len(paints)
 
 
 #: Records every text the study's status line shows from now on (as tests/browser/test_study_browser.py does).
@@ -199,8 +221,9 @@ def main() -> int:
                          f"(data in {statistics.median(changed):.0f}, one frame later {statistics.median(later):.0f}), n={len(painted)}",
                          f"<= {GOAL_KEY_MS:.0f} ms", med / GOAL_KEY_MS))
             for title in TABS if args.tabs else ():
-                ms = tab_open_ms(page, title)
-                rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
+                ms, spinner_ms, paints = tab_open_ms(page, title)
+                rows.append((f"open the {title} tab (first time)", f"{ms:.0f} ms to its last paint ({paints} plot paints; "
+                             f"spinner off at {spinner_ms:.0f})", f"<= {GOAL_TAB_MS:.0f} ms", ms / GOAL_TAB_MS))
             if args.maps:
                 times = study_map_seconds(page, args.maps)
                 med = statistics.median(times)
