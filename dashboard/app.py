@@ -133,11 +133,12 @@ class App:
 
     def _tab_changed(self, *_) -> None:
         # the shown tab's view is built now; a view redraws only while it is on screen
-        self.view(TABS[self.tabs.active][1])
-        for index, (_, attr, _) in enumerate(TABS):
-            view = self._views.get(attr)
-            if isinstance(view, TabView):
-                view.active = index == self.tabs.active
+        with pn.io.hold():
+            self.view(TABS[self.tabs.active][1])
+            for index, (_, attr, _) in enumerate(TABS):
+                view = self._views.get(attr)
+                if isinstance(view, TabView):
+                    view.active = index == self.tabs.active
 
     # -- messages -------------------------------------------------------------
     def _show_error(self, event) -> None:

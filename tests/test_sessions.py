@@ -278,6 +278,39 @@ def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
         client.close()
 
 
+def test_a_tab_first_shown_reaches_the_browser_with_its_data_in_one_message(server):
+    """A tab is built when first shown: its plots and their first data are one patch message.  Sent apart, the
+    browser built, laid out and painted the plots empty and then again with their data (~300 ms more of a first
+    opening, bench_browser)."""
+    from bokeh.events import DocumentReady
+
+    client = _open(server.url)
+    try:
+        client.pull()
+        tabs = next(m for m in client.document.models if type(m).__name__ == "Tabs")
+        titles = [panel.title for panel in tabs.tabs]
+        patches = []
+        apply = client.document.apply_json_patch
+
+        def recording_apply(patch, *args, **kwargs):
+            patches.append({(e["kind"], e.get("attr")) for e in getattr(patch, "content", patch)["events"]})
+            return apply(patch, *args, **kwargs)
+
+        client.document.apply_json_patch = recording_apply
+        client.document.callbacks.send_event(DocumentReady())
+        tabs.active = titles.index("Tire loads")
+        loop, deadline = client._connection._loop, time.monotonic() + TIMEOUT
+        stop = loop.call_later(TIMEOUT, loop.stop)
+        client._connection._loop_until(
+            lambda: time.monotonic() > deadline or any(("ColumnDataChanged", "data") in p for p in patches))
+        loop.remove_timeout(stop)
+        built = [p for p in patches if ("ModelChanged", "children") in p]
+        assert built, f"the tab never arrived: {patches}"
+        assert ("ColumnDataChanged", "data") in built[0], f"the tab's plots came without their data: {patches}"
+    finally:
+        client.close()
+
+
 def test_warming_the_process_builds_what_sessions_reuse_and_keeps_nothing_of_its_page(monkeypatch):
     """dashboard.app.warm_process builds one page in a scratch document: the default solve is then shared,
     and the page itself (its document, its state, Panel's registry entries) is gone, as it must be before the
