@@ -48,24 +48,17 @@ def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatc
         assert later is not first and _fields(later, ours=True) == _fields(bundle_resources(doc.roots, resources))
 
 
-def test_no_style_of_the_page_defines_a_bokeh_css_variable():
+def test_no_style_of_the_page_defines_a_bokeh_css_variable(whole_page):
     """The page's script stops BokehJS looking every visual property up as a CSS variable (``--bk-line-color`` ...,
     dashboard.bokehjs_fixes): right only while no style the page loads defines one.  Every style of a page with all
-    its tabs built is read: its models' style sheets (their text, and Panel's CSS files they name), their inline
+    its tabs built and every parameter card open is read: its models' style sheets (their text, and Panel's CSS files they name), their inline
     styles and the page's own CSS files."""
     from pathlib import Path
     from urllib.parse import urlparse
 
     from bokeh.models import ImportedStyleSheet, InlineStyleSheet
 
-    from dashboard.app import TABS, App
-
-    doc = Document()
-    with set_curdoc(doc):
-        app = App()
-        for _, attr, _ in TABS:
-            app.view(attr)
-        app.template().server_doc(doc)
+    with whole_page() as (doc, _):
         bundle = page_bundle(doc.roots, Resources(mode="server", root_url="/"))
     texts, files = [], {getattr(f, "url", f) for f in bundle.css_files}
     for model in doc.models:
