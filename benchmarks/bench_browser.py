@@ -117,15 +117,12 @@ def tab(page, title: str):
 
 
 #: Records the time of the page's next mousedown (the click) and of every plot paint from now on (a figure's
-#: ``_actual_paint``, patched once on its view class)
+#: ``_actual_paint``, patched once on BokehJS's PlotView)
 PAINTS_JS = """() => {
   window.__paints = []; window.__t_click = null;
   document.addEventListener('mousedown', () => { window.__t_click = performance.now(); }, {capture: true, once: true});
   if (window.__paint_hooked) return;
-  const views = []; const walk = (v) => { views.push(v); for (const c of (v.children_views ? v.children_views() : [])) walk(c); };
-  for (const v of Object.values(Bokeh.index)) walk(v);
-  let proto = Object.getPrototypeOf(views.find((v) => v.model.type === 'Figure'));
-  while (!Object.prototype.hasOwnProperty.call(proto, '_actual_paint')) proto = Object.getPrototypeOf(proto);
+  const proto = Bokeh.require('models/plots/plot_canvas').PlotView.prototype;
   const paint = proto._actual_paint;
   proto._actual_paint = function (...args) { const r = paint.apply(this, args); window.__paints.push(performance.now()); return r; };
   window.__paint_hooked = true;

@@ -21,7 +21,6 @@ draw them (measured with Chromium's profiler on the served page):
   recalculated the page's styles again.  A renderer drawn in a plot's frame (not in a
   side panel) is placed by its element's inline style instead (the same box), which
   invalidates that element alone.
-
 - **CSS variables looked up for every visual.**  Every line, fill and text property a
   plot paints is first looked up as a CSS variable (``--bk-line-color``, ...) on its
   view's element, ``getComputedStyle(el).getPropertyValue``: ~2,900 look-ups per update,
