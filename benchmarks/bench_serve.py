@@ -77,7 +77,7 @@ TRACE = "A z_ch"  # a time-response renderer: its data source gets the new resul
 MAX_MESSAGE = 200 * 1024 * 1024
 #: What the server logs for a session built again for its websocket: it came after the session's unused
 #: lifetime, or reached another process of --num-procs than the page's request
-#: (dashboard.sessions.local_style_sheets).
+#: (dashboard.lifecycle.local_style_sheets).
 REBUILT = "built again for its websocket"
 PROTOCOL = Protocol()
 

@@ -17,12 +17,12 @@ from bokeh.models import Button, CustomJS
 if __package__ in (None, ""):  # run as a script by `panel serve`: make the project importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from dashboard import busy  # noqa: E402
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
 from dashboard.kit import Kit, Message, looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
-from dashboard.sessions import local_style_sheets, prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
+from dashboard.lifecycle import local_style_sheets, prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
+from dashboard.speedups import busy  # noqa: E402
 from dashboard.state import SessionState, create_state  # noqa: E402
 from dashboard.views.base import TabView  # noqa: E402
 from dashboard.views.comfort import ComfortView  # noqa: E402
@@ -193,7 +193,7 @@ def warm_process() -> None:
     """Build one page into a scratch document and drop it: what every session reuses is then made (and frozen).
 
     The prototypes, the default settings' solve, the compiled kernels and the memos; ~0.5 s once
-    per server process, before its first session (:func:`dashboard.sessions.prepare_process`).
+    per server process, before its first session (:func:`dashboard.lifecycle.prepare_process`).
     """
     looks()  # the sidebar's look, read from Panel once per process, before any page is built
     with scratch_page(lambda: App().template()):
@@ -209,7 +209,7 @@ def serve(title: str = "Tandem ride") -> pn.template.FastListTemplate:
     # Bokeh walks the whole model graph after every root it adds (~10 for the template): walk it once
     with local_style_sheets(doc), doc.models.freeze():
         page = create_app().servable(title=title)
-    busy.attach(doc, page.busy_indicator)  # its spinner turns for this session's work only (Panel's turns for every session's)
+    busy.attach(doc, page.busy_indicator)  # with the speed-up: its spinner turns for this session's work only
     return page
 
 

@@ -26,8 +26,8 @@ from model import GROUPS, PARAMETER_SPECS, PRESETS
 from model.parameters import shared_parameters
 
 from .kit import Kit, markdown_html
-from .prototypes import prototype
-from .sessions import when_closed
+from .reuse import prototype
+from .lifecycle import when_closed
 from .state import COMPARISONS, SessionState, create_state
 
 #: A slider's change after a quiet spell is applied at once; the next ones within this many ms of the last applied

@@ -34,7 +34,7 @@ from panel.models.markup import HTML
 from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, TooltipIcon
 
 from .design import OfflineFast
-from .prototypes import COPYABLE
+from .reuse import copyable
 
 __all__ = ["Kit", "Merge", "Message", "looks", "markdown_html", "busy", "forget", "scratch_page"]
 
@@ -70,8 +70,9 @@ def forget(doc, page) -> None:
     views = getattr(pn_state, "_views", {})
     for ref in [ref for ref, entry in views.items() if entry[2] is doc]:
         del views[ref]
-        if ref in getattr(pn_state, "_fake_roots", []):
-            pn_state._fake_roots.remove(ref)
+        fake_roots = getattr(pn_state, "_fake_roots", [])
+        if ref in fake_roots:
+            fake_roots.remove(ref)
     for name in ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets"):
         getattr(pn_state, name, {}).pop(doc, None)
     # outside a served session a page renders Panel's one process-wide notification area, which keeps the page's document
@@ -209,6 +210,7 @@ def busy():
             remove(event)
 
 
+@copyable  # a prototype's copy (dashboard.controls.sidebar_models) has its own style-sheet models
 class Kit:
     """Makes one document's sidebar models in the dashboard's look; they share its style-sheet models."""
 
@@ -404,4 +406,3 @@ class Merge:
             self._ended = self.clock()
 
 
-COPYABLE.add(Kit)  # a prototype's copy (dashboard.controls.sidebar_models) has its own style-sheet models

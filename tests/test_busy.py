@@ -1,4 +1,5 @@
-"""A busy event turns the spinner of its own session only (dashboard.busy), not every open session's."""
+"""With the speed-up busy (dashboard.speedups.busy), a busy event turns the spinner of its own session only, not
+every open session's; without it, Panel's own process-wide busy state holds."""
 
 from __future__ import annotations
 
@@ -10,18 +11,43 @@ from bokeh.document import Document
 from panel.widgets import LoadingSpinner
 from panel.io.state import set_curdoc, state as pn_state
 
-from dashboard import busy
+from dashboard import speedups
+from dashboard.speedups import busy
+
+pytestmark = pytest.mark.xdist_group("bokeh_patches")  # the speed-ups are process-wide
 
 
-@pytest.fixture
-def two_sessions():
-    busy.install()
-    docs = [Document(), Document()]
-    spinners = [LoadingSpinner(), LoadingSpinner()]
+def _sessions(n: int = 2):
+    docs = [Document() for _ in range(n)]
+    spinners = [LoadingSpinner() for _ in range(n)]
     for doc, spinner in zip(docs, spinners):
         pn_state.sync_busy(spinner)  # as a template registers its spinner with Panel
         busy.attach(doc, spinner)
     return docs, spinners
+
+
+@pytest.fixture
+def two_sessions():
+    with speedups.only(["busy"]):
+        docs, spinners = _sessions()
+        yield docs, spinners
+    for spinner in spinners:
+        if spinner in pn_state._indicators:
+            pn_state._indicators.remove(spinner)
+
+
+def test_without_the_speed_up_every_sessions_spinner_turns_as_in_panel():
+    with speedups.only([]):
+        (doc_a, _), spinners = _sessions()
+        try:
+            with set_curdoc(doc_a):
+                pn_state._add_busy_event("a-1")
+            assert all(spinner.value for spinner in spinners) and pn_state.busy
+            pn_state._remove_busy_event("a-1")
+            assert not any(spinner.value for spinner in spinners)
+        finally:
+            for spinner in spinners:
+                pn_state._indicators.remove(spinner)
 
 
 def test_an_event_turns_only_its_sessions_spinner(two_sessions):
@@ -47,10 +73,10 @@ def test_an_event_of_no_attached_session_is_panels_own(two_sessions):
 
 
 def test_an_attached_session_is_not_kept_alive():
-    busy.install()
-    doc = Document()
-    busy.attach(doc, LoadingSpinner())
-    ref = weakref.ref(doc)
-    del doc
-    gc.collect()
-    assert ref() is None
+    with speedups.only(["busy"]):
+        doc = Document()
+        busy.attach(doc, LoadingSpinner())
+        ref = weakref.ref(doc)
+        del doc
+        gc.collect()
+        assert ref() is None

@@ -169,7 +169,7 @@ def test_collapsed_parameter_cards_get_their_sliders_when_opened(app):
 
 
 def test_the_whole_page_passes_bokehs_document_validation(whole_page):
-    """The server skips Bokeh's per-session validation (dashboard.sessions.prepare_process): the page must pass it.
+    """The server skips Bokeh's per-session validation (the speed-up document_checks, dashboard.speedups.checks): the page must pass it.
 
     Every tab is built, every parameter card opened and every variant pair shown, so each kind of
     model a session can hold is checked (missing renderers, bad column references, empty layouts...).

@@ -58,7 +58,7 @@ def test_when_closed_calls_back_weakly_on_a_served_session(tmp_path):
     from panel.io.state import set_curdoc
 
     from dashboard.exports import SessionExports
-    from dashboard.sessions import when_closed
+    from dashboard.lifecycle import when_closed
 
     class Context:  # what a served document has; a bare one has none
         pass

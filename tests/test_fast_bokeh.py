@@ -1,4 +1,4 @@
-"""dashboard.fast_bokeh memoizes Bokeh's property bookkeeping: the documents and models must not change.
+"""The speed-ups bokeh_models and bokeh_wire (dashboard.speedups) memoize Bokeh's property bookkeeping: the documents and models must not change.
 
 Each check builds the same thing with Bokeh's own functions (``installed(False)``) and with the
 memo (``installed(True)``) and compares: the whole served page as the browser receives it, every
@@ -21,8 +21,17 @@ from bokeh.model import Model
 from bokeh.models import Div, GlyphRenderer, Plot, Title
 from bokeh.themes import Theme
 
-from dashboard import fast_bokeh
-from dashboard.fast_bokeh import installed
+from dashboard import speedups
+from dashboard.speedups import bokeh_models, bokeh_wire
+from dashboard.speedups import bokeh_models as fast_bokeh
+
+#: The speed-ups that change how Bokeh builds, walks and sends models.
+BOKEH = ("bokeh_models", "bokeh_wire", "prototypes")
+
+
+def installed(enabled: bool = True):
+    """``with installed(enabled):`` Bokeh's models built with the speed-ups (True) or with Bokeh's own functions."""
+    return speedups.only(BOKEH if enabled else ())
 
 pytestmark = pytest.mark.xdist_group("bokeh_patches")  # the functions are process-wide
 
@@ -384,10 +393,10 @@ def test_a_change_after_construction_still_reports_the_old_value():
 def test_a_models_ref_is_its_id_and_kept():
     from bokeh.models import Slider
 
-    with fast_bokeh.installed():
+    with installed():
         slider = Slider(start=0, end=1, value=0.5)
         assert slider.ref == {"id": slider.id} and slider.ref is slider.ref
-    with fast_bokeh.installed(False):
+    with installed(False):
         assert slider.ref == {"id": slider.id} and slider.ref is not slider.ref  # Bokeh's own: a new dict each read
 
 
@@ -396,24 +405,24 @@ def test_uninstall_restores_bokehs_functions():
     from bokeh.core.property.bases import Property
     from bokeh.model import Model
 
-    before = fast_bokeh.is_installed()
-    fast_bokeh.install()
-    fast_bokeh.install()  # idempotent
-    assert fast_bokeh.is_installed()
-    fast_bokeh.uninstall()
-    assert not fast_bokeh.is_installed()
-    assert Property.themed_default is fast_bokeh._ORIGINAL["themed_default"]
-    assert HasProps.query_properties_with_values is fast_bokeh._ORIGINAL["query_properties_with_values"]
-    assert HasProps.__dict__["_overridden_defaults"] is fast_bokeh._ORIGINAL["overridden_defaults"]
-    assert Model.__dict__["ref"] is fast_bokeh._ORIGINAL["ref"]
-    assert PropertyDescriptor.__set__ is fast_bokeh._ORIGINAL["descriptor_set"]
-    assert HasProps.__init__ is fast_bokeh._ORIGINAL["hasprops_init"]
-    if before:
-        fast_bokeh.install()
+    from bokeh.core.serialization import Serializer
+
+    with installed(False):
+        bokeh_own = (Property.themed_default, HasProps.query_properties_with_values, HasProps.__dict__["_overridden_defaults"],
+                     Model.__dict__["ref"], PropertyDescriptor.__set__, HasProps.__init__, Serializer.encode)
+    with installed(True):
+        for module in (bokeh_models, bokeh_wire):
+            module.install()  # idempotent
+            assert module.is_installed()
+        assert Property.themed_default is not bokeh_own[0] and Serializer.encode is not bokeh_own[-1]
+        with installed(False):
+            assert not bokeh_models.is_installed() and not bokeh_wire.is_installed()
+            assert (Property.themed_default, HasProps.query_properties_with_values, HasProps.__dict__["_overridden_defaults"],
+                    Model.__dict__["ref"], PropertyDescriptor.__set__, HasProps.__init__, Serializer.encode) == bokeh_own
 
 
 def test_plain_values_are_encoded_as_bokehs_serializer_encodes_them():
-    """The direct encoding of strings, numbers, flags and plain lists and tuples (dashboard.fast_wire) is Bokeh's."""
+    """The direct encoding of strings, numbers, flags and plain lists and tuples (dashboard.speedups.bokeh_wire) is Bokeh's."""
     import warnings
 
     import numpy as np
@@ -439,7 +448,7 @@ def test_plain_values_are_encoded_as_bokehs_serializer_encodes_them():
 
 
 def test_each_models_attributes_are_sent_in_bokehs_order(whole_page):
-    """The serializer's pick of a model's properties (dashboard.fast_wire) keeps Bokeh's order, not only its set."""
+    """The serializer's pick of a model's properties (dashboard.speedups.bokeh_wire) keeps Bokeh's order, not only its set."""
     doc = _page(whole_page)
     models = sorted(doc.models, key=lambda model: model.id)
     with installed(True):
@@ -450,7 +459,7 @@ def test_each_models_attributes_are_sent_in_bokehs_order(whole_page):
 
 
 def test_a_select_by_type_finds_what_bokehs_query_finds(whole_page):
-    """Model.select of one type (dashboard.fast_bokeh._select) against Bokeh's general query."""
+    """Model.select of one type (dashboard.speedups.bokeh_models._select) against Bokeh's general query."""
     from bokeh.core.query import find
     from bokeh.models import CustomJS, ImportedStyleSheet, LayoutDOM
 

@@ -1,4 +1,4 @@
-"""dashboard.page_resources: a page's resources, memoized, are what Panel bundles for it (then the dashboard's own
+"""The speed-ups page_memo and bokehjs_repaints (dashboard.speedups.page): a page's resources, memoized, are what Panel bundles for it (then the dashboard's own
 script), whatever it depends on."""
 
 from __future__ import annotations
@@ -11,8 +11,9 @@ from bokeh.resources import Resources
 from panel.io.resources import bundle_resources
 from panel.io.state import set_curdoc
 
-from dashboard.bokehjs_fixes import PAGE_JS
-from dashboard.page_resources import page_bundle
+from dashboard import speedups
+from dashboard.speedups.bokehjs import PAGE_JS
+from dashboard.speedups.page import page_bundle
 
 
 def _fields(bundle, ours: bool = False) -> tuple:
@@ -30,7 +31,7 @@ def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatc
 
     doc = Document()
     resources = Resources(mode="server", root_url="/")
-    with set_curdoc(doc):
+    with set_curdoc(doc), speedups.only(["page_memo", "bokehjs_repaints"]):
         App().template().server_doc(doc)
         first = page_bundle(doc.roots, resources)
         assert _fields(first, ours=True) == _fields(bundle_resources(doc.roots, resources))
@@ -50,7 +51,7 @@ def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatc
 
 def test_no_style_of_the_page_defines_a_bokeh_css_variable(whole_page):
     """The page's script stops BokehJS looking every visual property up as a CSS variable (``--bk-line-color`` ...,
-    dashboard.bokehjs_fixes): right only while no style the page loads defines one.  Every style of a page with all
+    dashboard.speedups.bokehjs): right only while no style the page loads defines one.  Every style of a page with all
     its tabs built and every parameter card open is read: its models' style sheets (their text, and Panel's CSS files they name), their inline
     styles and the page's own CSS files."""
     from pathlib import Path
@@ -59,7 +60,7 @@ def test_no_style_of_the_page_defines_a_bokeh_css_variable(whole_page):
     from bokeh.models import ImportedStyleSheet, InlineStyleSheet
 
     with whole_page() as (doc, _):
-        bundle = page_bundle(doc.roots, Resources(mode="server", root_url="/"))
+        bundle = bundle_resources(doc.roots, Resources(mode="server", root_url="/"))
     texts, files = [], {getattr(f, "url", f) for f in bundle.css_files}
     for model in doc.models:
         for sheet in getattr(model, "stylesheets", None) or ():

@@ -1,4 +1,4 @@
-"""dashboard.prototypes: a copy of built Bokeh models is what a second build makes, and shares nothing with it."""
+"""The speed-up prototypes (dashboard.speedups.prototypes): a copy of built Bokeh models is what a second build makes, and shares nothing with it."""
 
 from __future__ import annotations
 
@@ -10,11 +10,12 @@ import pytest
 from bokeh.document import Document
 from bokeh.models import ColumnDataSource, Div, Line, Range1d
 
-from dashboard import fast_bokeh
-from dashboard.prototypes import copy_models, prototype
+from dashboard import speedups
+from dashboard.reuse import prototype
+from dashboard.speedups.prototypes import copy_models
 from dashboard.views.style import FigureParts, add_glyph, empty_trace, make_figure
 
-pytestmark = pytest.mark.xdist_group("bokeh_patches")  # fast_bokeh's functions are process-wide
+pytestmark = pytest.mark.xdist_group("bokeh_patches")  # the speed-ups are process-wide
 
 
 def _sent(roots) -> str:
@@ -89,10 +90,10 @@ def test_a_prototype_is_built_once_and_copied_or_with_bokehs_own_functions_built
         builds.append(1)
         return [ColumnDataSource(data={"x": [1, 2]})]
 
-    with fast_bokeh.installed(True):
+    with speedups.only(["prototypes"]):
         first, second = made(), made()
         assert len(builds) == 1 and first[0] is not second[0] and first[0].data == second[0].data
-    with fast_bokeh.installed(False):
+    with speedups.only([]):
         made()
         made()
         assert len(builds) == 3
@@ -103,7 +104,7 @@ def test_each_sessions_sidebar_is_a_copy_bound_to_its_own_state():
     from dashboard.controls import Controls
     from dashboard.state import COMPARISONS, create_state
 
-    with fast_bokeh.installed(True):
+    with speedups.only(["bokeh_models", "bokeh_wire", "prototypes"]):
         first, second = Controls(state=create_state()), Controls(state=create_state(speed=12.0, road_seed=7, model_b="nonlinear"))
     ids = [{m.id for m in c.root.references()} for c in (first, second)]
     assert len(ids[0]) > 100 and not ids[0] & ids[1]

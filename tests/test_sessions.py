@@ -3,14 +3,14 @@ its Bokeh document) survives on the server.
 
 A real Panel server runs in a thread of this process (``panel.io.server.get_server``)
 and serves a small wrapper of the real app (``dashboard.app.serve``, as `panel serve` runs it) that
-registers :func:`dashboard.sessions.release`; ``bokeh.client.ClientSession`` opens
+registers :func:`dashboard.lifecycle.release`; ``bokeh.client.ClientSession`` opens
 real websocket sessions (the server builds each one's document; the client does not
 pull it: deserializing the document in this process would cost seconds per session).
 The server discards a closed session after 100 ms (``unused_session_lifetime``), so
 the test only polls, with generous timeouts, for the server's own cleanup.  Without
 ``release``, Panel's ``Callback.registry`` keeps every widget with a JS callback of a
-closed session (and, at f49e029, the whole session through the side view's callbacks),
-see dashboard/sessions.py.
+closed session, see dashboard/lifecycle.py.  The serving tests run with the speed-ups on and off
+(``TANDEM_RIDE_SPEEDUPS``), each server in a process whose speed-ups were taken out first.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import socket
 import threading
 import time
 import weakref
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -33,7 +34,7 @@ import sys
 sys.path.insert(0, {str(ROOT)!r})
 import panel as pn
 from dashboard.app import serve
-from dashboard.sessions import release
+from dashboard.lifecycle import release
 
 pn.state.on_session_destroyed(release)
 serve()  # as `panel serve dashboard/app.py` builds a page (gc.freeze and one model-graph walk included)
@@ -128,19 +129,41 @@ def _open(url: str):
     return client
 
 
-@pytest.fixture
-def server(tmp_path):
+@contextmanager
+def _served(tmp_path, monkeypatch, speedups_value: str):
+    """The app served in this process as a new server process would serve it: no speed-up installed before."""
+    from dashboard import lifecycle, speedups
+
+    monkeypatch.setenv(speedups.ENV, speedups_value)
+    speedups.uninstall()
+    monkeypatch.setattr(lifecycle, "_PREPARED", False)
     app = tmp_path / "app_released.py"
     app.write_text(WRAPPER)
     srv = _Server(app)
-    yield srv
-    srv.stop()
+    try:
+        yield srv
+    finally:
+        srv.stop()
+        speedups.uninstall()
+
+
+@pytest.fixture(params=["speedups", "no_speedups"])
+def server(request, tmp_path, monkeypatch):
+    with _served(tmp_path, monkeypatch, "1" if request.param == "speedups" else "0") as srv:
+        srv.speedups = request.param == "speedups"
+        yield srv
+
+
+@pytest.fixture
+def server_with_speedups(tmp_path, monkeypatch):
+    with _served(tmp_path, monkeypatch, "1") as srv:
+        yield srv
 
 
 def test_closed_sessions_are_released(server):
     from panel.links import Callback
 
-    from dashboard import sessions
+    from dashboard import lifecycle as sessions
     from dashboard.state import SessionState
 
     gc.collect()
@@ -195,7 +218,8 @@ def test_closed_sessions_are_released(server):
     _wait(none_left, "the last session's SessionState to be collected", timeout=20)
 
 
-def test_websockets_send_without_nagle_delay(server):
+def test_websockets_send_without_nagle_delay(server_with_speedups):
+    server = server_with_speedups
     """Every served websocket has TCP_NODELAY: a message's small frames are not held for the browser's delayed ACK."""
     import urllib.request
 
@@ -213,14 +237,20 @@ def test_websockets_send_without_nagle_delay(server):
 
 
 def test_each_served_session_has_its_own_spinner(server):
-    """A served page's busy spinner is attached to its session, not to Panel's process-wide busy state."""
+    """With the speed-up, a served page's busy spinner is attached to its session, not to Panel's process-wide
+    busy state; without it, each page's spinner is in Panel's own list."""
     from panel.io.state import state as pn_state
 
-    from dashboard import busy
+    from dashboard.speedups import busy
 
+    indicators = len(pn_state._indicators)
     clients = [_open(server.url) for _ in range(2)]
     try:
         docs = [server.server_document(client.id) for client in clients]
+        if not server.speedups:
+            assert not busy.installed() and all(busy._spinner(doc) is None for doc in docs)
+            assert len(pn_state._indicators) == indicators + 2, "each page's spinner is in Panel's own list"
+            return
         spinners = [busy._spinner(doc) for doc in docs]
         assert all(s is not None for s in spinners) and spinners[0] is not spinners[1]
         assert busy.installed() and not any(s in pn_state._indicators for s in spinners)
@@ -238,14 +268,15 @@ def test_a_change_reaches_the_browser_in_valid_bokeh_frames(server):
     from bokeh.events import DocumentReady
     from bokeh.models import Slider
 
-    from dashboard import sessions
+    from dashboard.speedups import websocket
 
     client = _open(server.url)
     try:
         from bokeh.server.views.ws import WSHandler
 
-        assert panel_document.dispatch_tornado is sessions.dispatch_in_one_write  # installed by the first page served
-        assert WSHandler.send_message is sessions.send_message_in_one_write
+        # installed by the first page served, or Panel's and Bokeh's own
+        assert (panel_document.dispatch_tornado is websocket.dispatch_in_one_write) == server.speedups
+        assert (WSHandler.send_message is websocket.send_message_in_one_write) == server.speedups
         client.pull()  # the client's copy of the document (PULL-DOC: one write), which the server's patches then change
         doc = server.server_document(client.id)
         slider = next(m for m in doc.models if isinstance(m, Slider) and m.title == "speed v [m/s]")
@@ -350,3 +381,64 @@ def test_warming_the_process_builds_what_sessions_reuse_and_keeps_nothing_of_its
     hits = shared_solves.hits
     session = create_state()
     assert shared_solves.hits == hits + 1 and solve_key(session) in shared_solves._results  # the default solve, made once
+
+
+def _page_is_whole(client) -> None:
+    """The session's document is the dashboard: its tabs, sliders and traces (not an empty Bokeh application)."""
+    client.pull()
+    kinds = {type(model).__name__ for model in client.document.models}
+    assert {"Tabs", "Slider", "ColumnDataSource", "GlyphRenderer"} <= kinds, sorted(kinds)
+    tabs = next(m for m in client.document.models if type(m).__name__ == "Tabs")
+    assert len(tabs.tabs) == 9
+
+
+def test_a_speed_up_for_other_framework_versions_is_skipped_with_a_warning_and_the_app_serves(tmp_path, monkeypatch,
+                                                                                               caplog):
+    """Bokeh 3.8.2 (as a clean install could resolve) is outside every Bokeh speed-up's verified versions: each is
+    skipped with one warning, Bokeh validates documents as by default, and the page is whole."""
+    import urllib.request
+
+    from bokeh.settings import settings as bokeh_settings
+
+    from dashboard import speedups
+
+    real = speedups._installed_version
+    monkeypatch.setattr(speedups, "_installed_version", lambda package: "3.8.2" if package == "bokeh" else real(package))
+    with caplog.at_level("WARNING", logger="dashboard.speedups"), _served(tmp_path, monkeypatch, "1") as srv:
+        assert urllib.request.urlopen(srv.url, timeout=TIMEOUT).status == 200
+        client = _open(srv.url)
+        try:
+            _page_is_whole(client)
+        finally:
+            client.close()
+        bokeh_ones = {s.name for s in speedups.SPEEDUPS if "bokeh" in s.verified}
+        skipped = {r.getMessage().split()[1] for r in caplog.records if "skipped" in r.getMessage()}
+        assert skipped == bokeh_ones and all("bokeh 3.8.2 is not among the verified 3.9" in r.getMessage()
+                                              for r in caplog.records if "skipped" in r.getMessage())
+        assert set(speedups.installed()) == {s.name for s in speedups.SPEEDUPS} - bokeh_ones
+        assert bokeh_settings.perform_document_validation() is True  # Bokeh's default, kept
+
+
+def test_a_speed_up_missing_a_private_name_is_skipped_with_a_warning_and_the_app_serves(tmp_path, monkeypatch, caplog):
+    """Where a private name a speed-up needs is gone upstream (simulated: each looks one more name up), it leaves
+    the framework as it was, with one warning, and the page is whole."""
+    from bokeh.core.serialization import Serializer
+
+    from dashboard import speedups
+    from dashboard.speedups import bokeh_wire, design, prototypes, warm
+
+    encode = Serializer.encode
+    monkeypatch.setattr(bokeh_wire, "_SERIALIZER_STATE", (*bokeh_wire._SERIALIZER_STATE, "_renamed_upstream"))
+    monkeypatch.setattr(prototypes, "_BOOKKEEPING", prototypes._BOOKKEEPING | {"_renamed_upstream"})
+    monkeypatch.setattr(warm, "_REGISTRIES", (*warm._REGISTRIES, "_renamed_upstream"))
+    monkeypatch.delattr(design, "_get_modifiers", raising=True)  # a speed-up module that no longer matches at all
+    with caplog.at_level("WARNING", logger="dashboard.speedups"), _served(tmp_path, monkeypatch, "1") as srv:
+        client = _open(srv.url)
+        try:
+            _page_is_whole(client)
+        finally:
+            client.close()
+        skipped = {r.getMessage().split()[1] for r in caplog.records if "skipped" in r.getMessage()}
+        assert skipped == {"bokeh_wire", "prototypes", "warm", "design_memo"}, caplog.text
+        assert "_renamed_upstream" in caplog.text and Serializer.encode is encode
+        assert "bokeh_models" in speedups.installed() and "bokeh_wire" not in speedups.installed()

@@ -302,7 +302,7 @@ def test_a_run_keeps_no_view_alive_and_a_closed_session_cancels(app):
     request = view.request(points=(2, 2))
     # a closed session's run stops at its next chunk
     assert view.run()
-    view._session_closed()  # what dashboard.sessions.when_closed calls when the session closes
+    view._session_closed()  # what dashboard.lifecycle.when_closed calls when the session closes
     assert view.job is None or view.job.flag.is_set()
     wait_idle(view)
     # a job refers to its view weakly: once the view is gone, the job is cancelled

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from bokeh.models import BoxAnnotation, CDSView, FixedTicker, GroupFilter, HBar, HoverTool, LegendItem, Range1d
 
-from ..prototypes import COPYABLE
+from ..reuse import copyable
 from .style import SLOT_COLORS, FigureParts, add_glyph, make_figure, outside_legend, set_label, side_name, slot_color
 
 #: Row of each (slot, axle), top to bottom: A axles 1-3, then B axles 1-3.
@@ -140,4 +140,4 @@ class ContactStrip:
         self.figure.title.text = f"Contact and stops · {self.summary}"
 
 
-COPYABLE.add(ContactStrip)  # it holds only its models and text: a prototype's copy (the time tab's) is its own
+copyable(ContactStrip)  # it holds only its models and text: a prototype's copy (the time tab's) is its own

@@ -18,7 +18,7 @@ from bokeh.models import CustomJS, Spacer
 from model.csv_format import format_rows
 
 from ..exports import SessionExports, export_dir
-from ..sessions import when_closed
+from ..lifecycle import when_closed
 from ..state import SessionState
 
 NONLINEAR_TRACE_OUTPUTS = ("G_f2", "G_f3", "T_piv", "F_bs1", "F_bs2", "F_bs3", "contact1", "contact2", "contact3", "E_f")

@@ -49,7 +49,7 @@ from model.parameters import SPECS_BY_NAME
 from model.study import Study, StudyParameter, evaluate_designs, pareto_front
 from model.study_analysis import elasticities, monte_carlo_summary, sobol_indices
 
-from ..sessions import when_closed
+from ..lifecycle import when_closed
 from .base import TabView
 from .study_plots import StudyPlots, fmt, method_note, unit_of
 

@@ -24,7 +24,7 @@ from bokeh.models.tools import DEFAULT_BOX_ZOOM_OVERLAY
 from bokeh.plotting import figure
 
 from ..kit import Message
-from ..prototypes import COPYABLE
+from ..reuse import copyable
 from .palette import BODY_COLORS, PART_COLORS, ROAD_COLORS, SLOT_COLORS, SLOT_SHADES, slot_color  # noqa: F401  (re-exported)
 
 DASH = {"A": "solid", "B": "dashed"}
@@ -250,7 +250,7 @@ class FigureParts:
         return BoxZoomTool(dimensions="both", overlay=overlay)  # as bokeh.plotting makes "box_zoom"
 
 
-COPYABLE.add(FigureParts)  # a prototype's copy (dashboard.prototypes) has its own parts
+copyable(FigureParts)  # a prototype's copy (dashboard.reuse) has its own parts
 
 
 #: The hover readout of a plot's lines: the line's name and the point under the mouse.

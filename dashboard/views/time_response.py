@@ -9,7 +9,7 @@ import panel as pn
 from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, Span
 
 from ..kit import Kit
-from ..prototypes import prototype
+from ..reuse import prototype
 from .base import TabView
 from .contact_strip import ContactStrip
 from ..state import QUANTITY_PREFIX

@@ -399,7 +399,7 @@ LEGEND_CLICK_JS = """() => {
 def test_an_update_repaints_without_rebuilding_legends_or_rewriting_styles(page: Page, server):
     """BokehJS's repaint rebuilt every legend when any trace changed, rewrote each plot's <style> with the text it held,
     placed each line's element through a <style> of its own (each a style recalculation) and looked every visual
-    property up as a CSS variable: the page's script (dashboard.bokehjs_fixes) keeps a legend's items unless they
+    property up as a CSS variable: the page's script (dashboard.speedups.bokehjs) keeps a legend's items unless they
     change, writes no unchanged style, places a line by its inline style and looks up no CSS variable (no style of
     the page defines one).  The legends still follow their items: renamed with the variant, and a click still hides a line."""
     watch = PageWatch(page)

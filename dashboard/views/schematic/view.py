@@ -25,8 +25,8 @@ from model.variants import VARIANTS
 
 from ...after_change import AfterChange
 from ...kit import Kit, tooltip
-from ...prototypes import prototype
-from ...sessions import when_closed
+from ...reuse import prototype
+from ...lifecycle import when_closed
 from ...state import SessionState
 from ..style import FigureParts, add_glyph, add_png_export, set_changed, share_parts
 from .frames import (FLAG_COLUMNS, FPS, Frames, frame_label, glyph_capacity, glyph_data, label_of, mode_index, pad_glyph_data,

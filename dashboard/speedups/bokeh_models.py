@@ -1,56 +1,20 @@
-"""Bokeh's per-property bookkeeping, memoized: about half of a new session's server CPU.
+"""Speed-up ``bokeh_models``: Bokeh's per-property bookkeeping, memoized (Bokeh 3.9).
 
-Building and serializing a Bokeh document reads every property's default many times. Bokeh
-(3.3 to 3.9, ``bokeh/core``) recomputes each one on every read:
+Building a Bokeh document reads every property's default many times, and Bokeh
+recomputes each one on every read (``Property.themed_default`` merges the class's
+overridden defaults over its MRO, copies and validates; ``has_unstable_default``
+inspects the type; ``themed_values`` raises and catches two exceptions per read).
+Defaults depend only on a class and a property, so they are memoized here: an
+immutable default is shared, an empty container or a data spec is still a new one
+for each model.  Also: ``HasProps.__init__`` lists each class's eagerly made
+defaults once, a value given to a new model is set against its memoized default
+(without making a default model only to throw it away, and without notifying a
+model nothing observes yet), the model-graph walks read set values directly, and
+``Model.select`` of one type is an ``isinstance`` test.
 
-- ``Property.themed_default`` merges the class's overridden defaults over its whole MRO
-  (``HasProps._overridden_defaults``), copies the default and validates it (``prepare_value``).
-- ``PropertyDescriptor.has_unstable_default`` runs for every unset property of every new model.
-  It imports a module and inspects the property's type parameters.
-- ``HasProps.themed_values`` runs with every default read. When the model has no theme values
-  (nearly always) it raises and catches two exceptions.
-- ``HasProps.query_properties_with_values(include_defaults=False)`` serializes every model sent
-  to a browser. It reads *every* property's value, computing the defaults above, and only then
-  drops the ones that were never set. Its own comment says "this should happen before get_value()".
-- Two settings (:data:`_PER_MODEL_SETTINGS`) are looked up in the environment for each model.
-- ``Model.ref`` makes a new ``{"id": ...}`` at every read, and every message sent reads the ref
-  of every model the browser already has, into a new dict (``Serializer.__init__``).
-- ``DataSpec.to_serializable`` (every color, width, x or y of every glyph sent) builds its value
-  type again without strings (``replace(String, Nothing())``), a new tree of property objects.
-- A walk of the model graph (``bokeh.model.util.collect_models``: ``references``, ``select``,
-  adding a root) matches each model against a general query (``select``, even for one type), and
-  reads every reference property through its descriptor, defaults included, and
-  runs an import statement and rebuilds the class's reference properties for every value.
-- ``HasProps.__init__`` looks every property of the class up, for every new model, to find the
-  few whose default it makes at once (a mutable or model default).
-- A property given to a new model (``Plot(x_range=...)``) is set after its old value is read, to
-  compare and to notify; for a model-valued property that read makes the default model (a
-  ``DataRange1d``, a ``Title``), which is thrown away at once: ~80 of the ~1000 models made for a page.
-  The value is validated anew each time (the same colours, names and numbers: half a model's cost),
-  and the notification, of a model with no document and no callbacks yet, reaches no one.
-- ``HasProps.__init__`` makes every default that is a new object for each model, ~5 empty
-  containers a model (``tags``, ``js_event_callbacks``, ``stylesheets``...): ~30 us a model.
-
-The defaults depend only on a class and a property, which never change once defined.
-:func:`install` therefore memoizes them (a themed one by its theme value, as Panel's designs
-theme every axis and grid): an immutable default is shared, an empty list or dict default is
-still a new container for each model, and a data spec's field or value a new copy. It also
-reads the theme values directly, makes the serializer skip unset properties before reading
-them (a property without a default is still read, so that an unset one raises as before),
-keeps each model's ref, looks a known model up when a message meets it, walks the graph
-reading set values directly and skipping stable defaults that hold no model, keeps each data
-spec's value type without strings, fixes the two settings at their current values, lists each
-class's properties with a default made at once, leaves an empty container default to be made
-when first read (as Bokeh makes any default not made in ``__init__``; the serializer leaves an
-unchanged one out either way), and sets a property given to a new model against its memoized
-default, or, for a model-valued one, without making its default at all, with an immutable value
-prepared once per property and value, and without notifying (nothing can observe the old value
-of a model under construction: it has no document and no callbacks yet). The documents and
-messages are the same:
-``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of it, with and
-without it and compares. :func:`uninstall` restores Bokeh's own functions. What is sent (the
-properties picked, the values encoded, the refs) is :mod:`dashboard.fast_wire`'s part; it also
-encodes plain values directly.
+``tests/test_fast_bokeh.py`` builds and serializes the whole page, and a patch of
+it, with and without this and compares.  ``docs/upstream.md`` says what upstream
+change would retire it.
 """
 
 from __future__ import annotations
@@ -58,8 +22,7 @@ from __future__ import annotations
 import functools
 from collections import deque
 from copy import copy
-from contextlib import contextmanager
-from typing import Any, Callable, Iterable, Iterator, NamedTuple
+from typing import Any, Callable, Iterable, NamedTuple
 
 from bokeh.core.has_props import HasProps
 from bokeh.core.property.bases import Property
@@ -72,24 +35,31 @@ from bokeh.model import model as bokeh_model_module, util as bokeh_model_util
 from bokeh.settings import settings as bokeh_settings
 from bokeh.util.dataclasses import Unspecified, entries, is_dataclass
 
-from . import fast_wire
-
-__all__ = ["install", "installed", "is_installed", "uninstall"]
+__all__ = ["install", "is_installed", "uninstall"]
 
 _IMMUTABLE = (type(None), bool, int, float, str)
-_ORIGINAL: dict[str, Any] = {
-    "overridden_defaults": HasProps.__dict__["_overridden_defaults"],
-    "themed_default": Property.themed_default,
-    "has_unstable_default": PropertyDescriptor.has_unstable_default,
-    "descriptor_set": PropertyDescriptor.__set__,
-    "hasprops_init": HasProps.__init__,
-    "themed_values": HasProps.themed_values,
-    "apply_theme": HasProps.apply_theme,
-    "select": Model.select,
-    **fast_wire.ORIGINAL,
-    **{f"util.{name}": getattr(bokeh_model_util, name) for name in ("collect_filtered_models", "visit_immediate_value_references",
-                                                                    "visit_value_and_its_immediate_references")},
-}
+_WALKS = ("collect_filtered_models", "visit_immediate_value_references", "visit_value_and_its_immediate_references")
+
+
+def _originals() -> dict[str, Any]:
+    """Bokeh's own functions that :func:`install` replaces (a missing one raises before anything changes)."""
+    return {
+        "overridden_defaults": HasProps.__dict__["_overridden_defaults"],
+        "themed_default": Property.themed_default,
+        "has_unstable_default": PropertyDescriptor.has_unstable_default,
+        "descriptor_set": PropertyDescriptor.__set__,
+        "hasprops_init": HasProps.__init__,
+        "themed_values": HasProps.themed_values,
+        "apply_theme": HasProps.apply_theme,
+        "select": Model.select,
+        "model_visit": bokeh_model_module.visit_value_and_its_immediate_references,
+        **{f"util.{name}": getattr(bokeh_model_util, name) for name in _WALKS},
+        # the private state the replacements read
+        **{f"state.{name}": getattr(HasProps, name) for name in ("_overridden_defaults", "properties_with_refs", "lookup")},
+    }
+
+
+_ORIGINAL: dict[str, Any] = {}
 _EMPTY_CONTAINERS = (PropertyValueList, PropertyValueDict, PropertyValueSet, list, dict, set)
 _SPECS = (Field, Value)
 
@@ -452,8 +422,11 @@ def _freeze_settings() -> None:
             _FROZEN.add(name)
 
 
-def install() -> None:
+def install(name: str = "bokeh_models") -> None:
     """Memoize Bokeh's default look-ups in this process (idempotent); fix the per-model settings."""
+    if is_installed():
+        return
+    _ORIGINAL.update(_originals())
     _freeze_settings()
     HasProps._overridden_defaults = classmethod(_overridden_defaults)
     Property.themed_default = _themed_default
@@ -463,14 +436,15 @@ def install() -> None:
     HasProps.themed_values = _themed_values
     HasProps.apply_theme = _apply_theme
     Model.select = _select
-    fast_wire.install()
     for name, fn in _WALK.items():
         setattr(bokeh_model_util, name, fn)
     bokeh_model_module.visit_value_and_its_immediate_references = _visit_value
 
 
-def uninstall() -> None:
+def uninstall(name: str = "bokeh_models") -> None:
     """Restore Bokeh's own functions and settings (and drop the memo)."""
+    if not is_installed():
+        return
     HasProps._overridden_defaults = _ORIGINAL["overridden_defaults"]
     Property.themed_default = _ORIGINAL["themed_default"]
     PropertyDescriptor.has_unstable_default = _ORIGINAL["has_unstable_default"]
@@ -479,10 +453,9 @@ def uninstall() -> None:
     HasProps.themed_values = _ORIGINAL["themed_values"]
     HasProps.apply_theme = _ORIGINAL["apply_theme"]
     Model.select = _ORIGINAL["select"]
-    fast_wire.uninstall()
-    for name in _WALK:
-        setattr(bokeh_model_util, name, _ORIGINAL[f"util.{name}"])
-    bokeh_model_module.visit_value_and_its_immediate_references = _ORIGINAL["util.visit_value_and_its_immediate_references"]
+    for walk in _WALK:
+        setattr(bokeh_model_util, walk, _ORIGINAL[f"util.{walk}"])
+    bokeh_model_module.visit_value_and_its_immediate_references = _ORIGINAL["model_visit"]
     _overridden_defaults.cache_clear()
     _reference_properties.cache_clear()
     _MODEL_FREE.clear()
@@ -494,14 +467,3 @@ def uninstall() -> None:
 
 def is_installed() -> bool:
     return Property.themed_default is _themed_default
-
-
-@contextmanager
-def installed(enabled: bool = True) -> Iterator[None]:
-    """``with installed(False):`` runs a block with Bokeh's own functions (for comparisons)."""
-    before = is_installed()
-    (install if enabled else uninstall)()
-    try:
-        yield
-    finally:
-        (install if before else uninstall)()

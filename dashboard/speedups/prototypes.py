@@ -1,22 +1,21 @@
-"""Bokeh models that every session builds alike, built once per process and copied for each session.
+"""Speed-up ``prototypes``: a view's session-independent models built once per process and copied per session.
 
-The time tab's nine figures are ~360 Bokeh models, the same in every new session
-until its first data arrive.  Making a model validates and converts every property
-it is given; copying a built one takes its values as they are, ~5x cheaper.
-:func:`copy_models` copies a structure of models (lists, tuples, dicts, named tuples,
-:class:`~dashboard.views.style.FigureParts`), every model in it anew with a new id
-and the references among them kept: what a second build would make.
+Making a Bokeh model validates and converts every property it is given; copying a
+built one takes its values as they are, ~5x cheaper (the time tab's nine figures
+are ~360 models).  :func:`copy_models` copies a structure of models (lists, tuples,
+dicts, named tuples, :func:`dashboard.reuse.copyable` classes), every model anew with
+a new id and the references among them kept: what a second build would make.  It
+copies a model's private bookkeeping (``_property_values`` and its kin), so it is
+verified per Bokeh minor version.
 
-The copy is what a build makes only because a prototype is never shown: it belongs
-to no document, has no Python callbacks and no theme (:func:`copy_models` refuses one
-that has).  ``tests/test_fast_bokeh.py`` compares the whole page built with copies
-against the page Bokeh's own functions build.
+A copy is what a build makes only because a prototype is never shown: it belongs
+to no document, has no Python callbacks and no theme (:func:`copy_models` refuses
+one that has).  ``tests/test_prototypes.py`` compares copies with new builds.
 """
 
 from __future__ import annotations
 
 import copy
-import functools
 from collections import defaultdict
 from typing import Any, Callable, TypeVar
 
@@ -28,15 +27,13 @@ from bokeh.model import Model
 from bokeh.util.dataclasses import Unspecified
 from bokeh.util.serialization import make_id
 
-from . import fast_bokeh
+from .. import reuse
 
-__all__ = ["copy_models", "prototype", "COPYABLE"]
+__all__ = ["copy_models", "install", "uninstall"]
 
 T = TypeVar("T")
 _IMMUTABLE = (type(None), bool, int, float, complex, str, bytes)
 _SINGLETONS = frozenset(map(id, (Undefined, Intrinsic, Unspecified)))
-#: Plain Python classes whose instances hold models and are copied with them (their attributes copied in turn).
-COPYABLE: set[type] = set()
 #: A model's own bookkeeping, made anew for the copy.
 _BOOKKEEPING = frozenset({"_id", "_document", "_temp_document", "_callbacks", "_event_callbacks", "_property_values",
                           "_unstable_default_values", "_unstable_themed_values", "_initialized", "_fast_bokeh_ref"})
@@ -71,12 +68,12 @@ def _copy(value: Any, memo: dict[int, Any]) -> Any:
         return kind(_copy(item, memo) for item in value)
     if kind is np.ndarray:
         return value.copy()
-    if kind in (Field, Value, Expr) or kind in COPYABLE:
+    if kind in (Field, Value, Expr) or kind in reuse.COPYABLE:
         out = memo[id(value)] = copy.copy(value)
         for name, item in vars(value).items():
             object.__setattr__(out, name, _copy(item, memo))
         return out
-    raise TypeError(f"copy_models: cannot copy a {kind.__qualname__} (add its class to COPYABLE if it holds models)")
+    raise TypeError(f"copy_models: cannot copy a {kind.__qualname__} (mark its class dashboard.reuse.copyable if it holds models)")
 
 
 def _copy_model(model: Model, memo: dict[int, Any]) -> Model:
@@ -104,18 +101,15 @@ def _copy_model(model: Model, memo: dict[int, Any]) -> Model:
     return new
 
 
-def prototype(build: Callable[[], T]) -> Callable[[], T]:
-    """``build`` run once per process; each call returns a copy of what it made (:func:`copy_models`).
+def install(name: str = "prototypes") -> None:
+    """Make :func:`dashboard.reuse.prototype` copy, once a new model is seen to keep the bookkeeping copied here."""
+    from bokeh.models import Div
 
-    With Bokeh's own functions (``fast_bokeh`` not installed, as the comparisons run them)
-    each call builds anew: the copies are then checked against real builds.
-    """
-    made = functools.cache(build)
+    missing = sorted(_BOOKKEEPING - {"_fast_bokeh_ref"} - set(vars(Div())))
+    if missing:
+        raise AttributeError(f"Bokeh's models no longer keep {', '.join(missing)}")
+    reuse.set_copier(copy_models)
 
-    @functools.wraps(build)
-    def copied() -> T:
-        if not fast_bokeh.is_installed():
-            return build()
-        return copy_models(made())
 
-    return copied
+def uninstall(name: str = "prototypes") -> None:
+    reuse.set_copier(None)

@@ -1,4 +1,4 @@
-"""Panel's busy indicator per browser session, not per server process.
+"""Speed-up ``busy``: Panel's busy indicator per browser session, not per server process (Panel 1.9).
 
 Panel (1.9) keeps one busy state for the whole process: every event any session's
 widget sends (``state._add_busy_event``) sets ``state.busy``, and that sets the
@@ -23,7 +23,7 @@ import weakref
 from bokeh.document import Document
 from panel.io.state import state as pn_state
 
-__all__ = ["attach", "install", "installed"]
+__all__ = ["attach", "install", "installed", "uninstall"]
 
 _LOCK = threading.Lock()
 # weak both ways: a spinner refers to its document (through its Bokeh model), and a value kept strongly would keep its key
@@ -34,7 +34,9 @@ _panel: dict[str, object] = {}  # Panel's own handlers, while installed
 
 
 def attach(doc: Document, spinner) -> None:
-    """Make ``spinner`` (a Panel boolean indicator) show the busy state of ``doc``'s session only."""
+    """Make ``spinner`` (a Panel boolean indicator) show the busy state of ``doc``'s session only (when installed)."""
+    if not installed():
+        return
     if spinner in getattr(pn_state, "_indicators", []):
         pn_state._indicators.remove(spinner)
     with _LOCK:
@@ -75,14 +77,31 @@ def _remove_busy_event(event_id: str) -> None:
         spinner.value = False
 
 
-def install() -> None:
+def install(name: str = "busy") -> None:
     """Route every later busy event of this process to its own session's spinner (idempotent)."""
     with _LOCK:
         if _panel:
             return
-        _panel["add"], _panel["remove"] = pn_state._add_busy_event, pn_state._remove_busy_event
+        add, remove, _ = pn_state._add_busy_event, pn_state._remove_busy_event, pn_state._indicators  # or raise here
+        _panel["add"], _panel["remove"] = add, remove
         pn_state._add_busy_event = _add_busy_event
         pn_state._remove_busy_event = _remove_busy_event
+
+
+def uninstall(name: str = "busy") -> None:
+    """Panel's own busy state again; spinners attached since are given back to Panel's list."""
+    with _LOCK:
+        if not _panel:
+            return
+        del pn_state._add_busy_event, pn_state._remove_busy_event  # the instance's: Panel's methods show again
+        _panel.clear()
+        spinners = [ref() for ref in _spinners.values()]
+        _spinners.clear()
+        _running.clear()
+        _owner.clear()
+    for spinner in spinners:
+        if spinner is not None and spinner not in pn_state._indicators:
+            pn_state._indicators.append(spinner)
 
 
 def installed() -> bool:

@@ -34,7 +34,7 @@ draw them (measured with Chromium's profiler on the served page):
 Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as it
 is (a console debug message): a newer BokehJS loses the speed, not the page.
 ``tests/browser`` checks that each acts.  The script is added to every served page's
-scripts by :mod:`dashboard.page_resources`.
+scripts by :mod:`dashboard.speedups.page`.
 """
 
 from __future__ import annotations

@@ -1,23 +1,16 @@
-"""What :mod:`dashboard.fast_bokeh` changes in sending a model: the properties it picks and how values are encoded.
+"""Speed-up ``bokeh_wire``: what is sent of a model, picked and encoded without Bokeh's detours (Bokeh 3.9).
 
-Every model a browser receives is serialized: a new session's ~650 models, and the
-models and values of every update after that.  Bokeh (3.3 to 3.9):
+- ``HasProps.query_properties_with_values(include_defaults=False)`` reads every
+  property's value, computing defaults, before it drops those never set (its own
+  comment: "this should happen before get_value()"); here they are skipped first.
+- ``Serializer.encode`` encodes strings, numbers, flags and plain lists of them
+  directly, as Bokeh encodes them, without its reference look-ups.
+- ``Serializer.__init__`` no longer copies the ref of every model the browser has
+  into each message's serializer: a model is looked up in that set when met.
+- ``Model.ref`` is kept per model; a data spec's value type without strings is
+  made once per property.
 
-- ``HasProps.query_properties_with_values(include_defaults=False)`` reads *every*
-  property's value, computing the defaults, and only then drops the ones never set
-  (its own comment says "this should happen before get_value()").  Here the properties
-  never set, never given an unstable default and not themed are skipped before any
-  read, and the few left are visited in the class's property order (a figure has
-  ~150 properties and ~10 set).
-- ``Serializer.encode`` looks every value up among the models already referenced,
-  records it against circular references (checked only if asked) and tries ~10
-  ``isinstance`` tests; a string, a number, a flag and a plain list or tuple of them,
-  the most common values, are encoded here as Bokeh encodes them, directly.
-- ``Model.ref`` makes a new ``{"id": ...}`` at every read, and every message reads the
-  ref of every model the browser already has, into a new dict (``Serializer.__init__``).
-- ``DataSpec.to_serializable`` builds its value type again without strings at every value.
-
-``tests/test_fast_bokeh.py`` compares the whole page and an update, sent with and without these.
+``tests/test_fast_bokeh.py`` compares the whole page and an update, sent with and without this.
 """
 
 from __future__ import annotations
@@ -36,16 +29,29 @@ from bokeh.core.property.wrappers import PropertyValueContainer
 from bokeh.core.serialization import _MAX_SAFE_INT, Serializer
 from bokeh.model import Model
 
-__all__ = ["ORIGINAL", "install", "uninstall"]
+__all__ = ["ORIGINAL", "install", "is_installed", "uninstall"]
 
 _SERIALIZER_METHODS = ("__init__", "has_ref", "add_ref", "get_ref", "encode")
-#: Bokeh's own functions that :func:`install` replaces.
-ORIGINAL: dict[str, Any] = {
-    "query_properties_with_values": HasProps.query_properties_with_values,
-    "ref": Model.__dict__["ref"],
-    "dataspec_to_serializable": DataSpec.__dict__["to_serializable"],
-    **{f"serializer.{name}": Serializer.__dict__[name] for name in _SERIALIZER_METHODS},
-}
+#: The serializer's private state the replacements keep as Bokeh's own does.
+_SERIALIZER_STATE = ("_references", "_deferred", "_check_circular", "_circular", "_buffers", "_encoders")
+
+
+def _originals() -> dict[str, Any]:
+    """Bokeh's own functions that :func:`install` replaces (a missing one raises before anything changes)."""
+    probe = Serializer()
+    missing = [name for name in _SERIALIZER_STATE if not hasattr(probe, name)]
+    if missing:
+        raise AttributeError(f"Bokeh's Serializer has no {', '.join(missing)}")
+    return {
+        "query_properties_with_values": HasProps.query_properties_with_values,
+        "ref": Model.__dict__["ref"],
+        "dataspec_to_serializable": DataSpec.__dict__["to_serializable"],
+        **{f"serializer.{name}": Serializer.__dict__[name] for name in _SERIALIZER_METHODS},
+    }
+
+
+#: Bokeh's own functions, while installed.
+ORIGINAL: dict[str, Any] = {}
 
 
 @functools.cache
@@ -172,7 +178,10 @@ _SERIALIZER = {"__init__": _serializer_init, "has_ref": _serializer_has_ref, "ad
                "get_ref": _serializer_get_ref, "encode": _serializer_encode}
 
 
-def install() -> None:
+def install(name: str = "bokeh_wire") -> None:
+    if is_installed():
+        return
+    ORIGINAL.update(_originals())
     HasProps.query_properties_with_values = _query_properties_with_values
     Model.ref = property(_ref)
     DataSpec.to_serializable = _dataspec_to_serializable
@@ -180,7 +189,9 @@ def install() -> None:
         setattr(Serializer, name, fn)
 
 
-def uninstall() -> None:
+def uninstall(name: str = "bokeh_wire") -> None:
+    if not is_installed():
+        return
     HasProps.query_properties_with_values = ORIGINAL["query_properties_with_values"]
     Model.ref = ORIGINAL["ref"]
     DataSpec.to_serializable = ORIGINAL["dataspec_to_serializable"]
@@ -188,3 +199,7 @@ def uninstall() -> None:
         setattr(Serializer, name, ORIGINAL[f"serializer.{name}"])
     _required.cache_clear()
     _property_order.cache_clear()
+
+
+def is_installed() -> bool:
+    return Serializer.encode is _serializer_encode
