@@ -6,8 +6,13 @@ PORT   ?= 5006
 CHROMIUM := /usr/bin/chromium
 # large downloads (the traces CSV) go over plain HTTP from here: dashboard/exports.py
 EXPORTS ?= /tmp/tandem-ride-exports
+# the speed-ups (dashboard/speedups): SPEEDUPS=0 serves with the frameworks' own code only
+SPEEDUPS ?= $(or $(TANDEM_RIDE_SPEEDUPS),1)
+# exact versions of everything: `make lock` regenerates them from pyproject.toml
+LOCK_RUN  := requirements/run.txt
+LOCK_TEST := requirements/test.txt
 
-.PHONY: run test env test-env chromium bench screenshot clean
+.PHONY: run test env test-env chromium bench screenshot clean lock
 
 $(VENV)/.created:
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "Python >= 3.11 required, found " + sys.version' 
@@ -15,13 +20,21 @@ $(VENV)/.created:
 	$(PY) -m pip install --quiet --upgrade pip
 	touch $@
 
-$(VENV)/.installed: $(VENV)/.created pyproject.toml
-	$(PY) -m pip install --quiet -e .
+$(VENV)/.installed: $(VENV)/.created pyproject.toml $(LOCK_RUN)
+	$(PY) -m pip install --quiet -r $(LOCK_RUN)
+	$(PY) -m pip install --quiet --no-deps -e .
 	touch $@
 
-$(VENV)/.test-installed: $(VENV)/.installed pyproject.toml
-	$(PY) -m pip install --quiet -e '.[test]'
+$(VENV)/.test-installed: $(VENV)/.installed $(LOCK_TEST)
+	$(PY) -m pip install --quiet -r $(LOCK_TEST)
+	$(PY) -m pip check
 	touch $@
+
+# the newest versions pyproject.toml allows, locked for every platform (uv reads PyPI)
+lock: $(VENV)/.created
+	$(PY) -m pip install --quiet uv
+	$(VENV)/bin/uv pip compile pyproject.toml --extra test --universal --python-version 3.11 --upgrade -o $(LOCK_TEST)
+	$(VENV)/bin/uv pip compile pyproject.toml --universal --python-version 3.11 -c $(LOCK_TEST) -o $(LOCK_RUN)
 
 env: $(VENV)/.installed
 test-env: $(VENV)/.test-installed
@@ -37,9 +50,7 @@ chromium:
 	fi
 
 run: env
-	@echo "Serving the dashboard at http://127.0.0.1:$(PORT)/app"
-	@mkdir -p $(EXPORTS)
-	TANDEM_RIDE_EXPORTS=$(EXPORTS) $(VENV)/bin/panel serve dashboard/app.py --static-dirs exports=$(EXPORTS) --address 127.0.0.1 --port $(PORT) --allow-websocket-origin=127.0.0.1:$(PORT) --allow-websocket-origin=localhost:$(PORT)
+	TANDEM_RIDE_SPEEDUPS=$(SPEEDUPS) $(VENV)/bin/tandem-ride serve --port $(PORT) --exports $(EXPORTS)
 
 test: test-env chromium
 	$(PY) -m pytest -n 2 --dist loadgroup -q

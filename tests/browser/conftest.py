@@ -55,8 +55,8 @@ class Server:
         return self.log.read_text(errors="replace")
 
 
-@pytest.fixture(scope="session")
-def server(tmp_path_factory):
+def _serve(tmp_path_factory, env: dict[str, str]):
+    """``panel serve`` of the dashboard as `make run` serves it, with ``env`` added to its environment."""
     port = _free_port()
     log = tmp_path_factory.mktemp("server") / "panel.log"
     exports = tmp_path_factory.mktemp("exports")  # served as `make run` serves it (dashboard/exports.py)
@@ -64,7 +64,7 @@ def server(tmp_path_factory):
     proc = subprocess.Popen(
         [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--address", "127.0.0.1",
          "--port", str(port), f"--allow-websocket-origin=127.0.0.1:{port}", "--static-dirs", f"exports={exports}"],
-        cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT, env={**os.environ, "TANDEM_RIDE_EXPORTS": str(exports)},
+        cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT, env={**os.environ, "TANDEM_RIDE_EXPORTS": str(exports), **env},
     )
     url = f"http://127.0.0.1:{port}/app"
     # First wait for the port (cheap), then one warm-up GET with a long timeout. Every GET of /app builds a
@@ -95,3 +95,15 @@ def server(tmp_path_factory):
     except subprocess.TimeoutExpired:
         proc.kill()
     fh.close()
+
+
+@pytest.fixture(scope="session")
+def server(tmp_path_factory):
+    """The dashboard served with every speed-up (dashboard/speedups), as `make run` serves it."""
+    yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "1"})
+
+
+@pytest.fixture(scope="session")
+def server_without_speedups(tmp_path_factory):
+    """The dashboard served on the frameworks' own code only (``TANDEM_RIDE_SPEEDUPS=0``)."""
+    yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "0"})

@@ -718,3 +718,56 @@ def test_nonlinear_controls(page: Page, server):
     page.wait_for_timeout(300)  # late console messages
     watch.check()
     assert_clean_log(server)
+
+
+#: Per tab, what shows that it was built and drawn: how many figures (with the side view) drew, or what is visible.
+TAB_SIGNS = {"Time response": FIRST_TAB_FIGURES, "Tire loads": 2, "Frequency response": 3, "Ride comfort & loads": 5,
+             "Modes": lambda page: page.locator(".tabulator").filter(has_text="chassis pitch"),
+             "Nonlinear": lambda page: page.get_by_role("button", name="Switch B to nonlinear"),
+             "Design study": lambda page: page.get_by_role("button", name="Run", exact=True),
+             "Equations": lambda page: page.get_by_text("DOFs q = [").first,
+             "Export / files": lambda page: page.get_by_role("button", name=re.compile("Download parameters"))}
+
+
+@pytest.mark.parametrize("served", ["server", "server_without_speedups"])
+def test_every_tab_a_slider_play_and_the_ab_toggle_work_with_and_without_speedups(page: Page, request, served):
+    """The main tour on both runtime paths: the speed-ups (dashboard/speedups) on, and the frameworks' own code only
+    (TANDEM_RIDE_SPEEDUPS=0).  Every tab opens and draws, a slider re-solves, Play animates, A/B switches the side
+    view, and no page error, failed request or server traceback appears after any click."""
+    from dashboard.app import TABS
+    from dashboard.link import TAB_KEYS
+
+    server = request.getfixturevalue(served)
+    watch = PageWatch(page)
+    open_dashboard(page, server.url)
+    wait_server_idle(page)
+    assert list(TAB_SIGNS) == [TAB_KEYS[key] for key, _, _ in TABS]
+    for title, sign in TAB_SIGNS.items():
+        page.locator(".bk-tab", has_text=title).click()
+        if isinstance(sign, int):
+            drawn = [f for f in wait_plots_drawn(page, minimum=sign) if f["drawn"] > 0]
+            assert len(drawn) >= sign, f"{title}: {len(drawn)} figures drew"
+        else:
+            expect(sign(page)).to_be_visible(timeout=FIRST_BUILD_MS)
+        wait_server_idle(page)
+        assert not watch.page_errors, f"page error after opening {title}: {watch.page_errors}"
+    page.locator(".bk-tab", has_text="Time response").click()
+    b0 = checksum(page, "B z_ch")
+    press_slider(page, "k_Ls", times=2)
+    wait_for_new_checksum(page, "B z_ch", b0)
+    wait_server_idle(page)
+    before = page.evaluate(SCHEMATIC_JS)
+    page.get_by_role("button", name="▶ Play", exact=True).click()
+    deadline = time.time() + TIMEOUT_MS / 1e3
+    while time.time() < deadline and page.evaluate(SCHEMATIC_JS)["label"] == before["label"]:
+        page.wait_for_timeout(100)
+    assert page.evaluate(SCHEMATIC_JS)["label"] != before["label"], "Play did not move the side view's time"
+    page.get_by_role("button", name="⏸ Pause", exact=True).click()
+    for slot, variant in (("A", "8dof"), ("B", "9dof")):
+        page.get_by_role("button", name=f"{slot}: {variant}", exact=True).click()
+        page.wait_for_function("(v) => Bokeh.documents[0].get_model_by_name('side view').title.text.startsWith(v + ':')",
+                               arg=variant, timeout=TIMEOUT_MS)
+    page.wait_for_timeout(300)  # late console messages
+    watch.check()
+    assert_clean_log(server)
+    assert "skipped" not in server.log_text(), "a speed-up was skipped on the locked versions:\n" + server.log_text()[-2000:]
