@@ -94,7 +94,8 @@ def free_port() -> int:
 class PanelServer:
     """``panel serve APP`` in a subprocess, with its process tree's RSS and CPU."""
 
-    def __init__(self, app: Path = APP, num_procs: int = 1, lifetime_ms: int = 500, extra: tuple[str, ...] = ()):
+    def __init__(self, app: Path = APP, num_procs: int = 1, lifetime_ms: int = 500, extra: tuple[str, ...] = (),
+                 env: dict[str, str] | None = None):
         self.port = free_port()
         self.base = f"http://127.0.0.1:{self.port}"
         self.url = f"{self.base}/{Path(app).stem}"
@@ -103,7 +104,7 @@ class PanelServer:
                f"--allow-websocket-origin=127.0.0.1:{self.port}", "--num-procs", str(num_procs),
                "--check-unused-sessions", str(lifetime_ms), "--unused-session-lifetime", str(lifetime_ms),
                "--rest-session-info", *extra]
-        self.proc = subprocess.Popen(cmd, cwd=ROOT, stdout=self.log, stderr=subprocess.STDOUT)
+        self.proc = subprocess.Popen(cmd, cwd=ROOT, stdout=self.log, stderr=subprocess.STDOUT, env={**os.environ, **(env or {})})
         self.ps = psutil.Process(self.proc.pid)
 
     def wait_listening(self, timeout: float = 120.0) -> None:

@@ -137,14 +137,20 @@ def _served(tmp_path, monkeypatch, speedups_value: str):
     monkeypatch.setenv(speedups.ENV, speedups_value)
     speedups.uninstall()
     monkeypatch.setattr(lifecycle, "_PREPARED", False)
+    from panel.io.state import state as pn_state
+
     app = tmp_path / "app_released.py"
     app.write_text(WRAPPER)
+    indicators = list(pn_state._indicators)
     srv = _Server(app)
     try:
         yield srv
     finally:
         srv.stop()
         speedups.uninstall()
+        # a stopped server destroys no session: its pages' spinners (Panel's, without the speed-up) would stay
+        # in Panel's process-wide list, tied to the stopped server's closed event loop
+        pn_state._indicators[:] = indicators
 
 
 @pytest.fixture(params=["speedups", "no_speedups"])
