@@ -23,6 +23,7 @@ median printed against the issue's goal:
     python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 CSV exports
     python benchmarks/bench_browser.py --presses 41 --csv 0 --maps 0
     python benchmarks/bench_browser.py --presses 21 --csv 0 --maps 0 --tabs 0 --app /tmp/old/dashboard/app.py  # A/B
+    TANDEM_RIDE_SPEEDUPS=0 python benchmarks/bench_browser.py --presses 21 --csv 0 --maps 0 --tabs 0 --viewport 1280x720
 """
 
 from __future__ import annotations
@@ -195,7 +196,9 @@ def main() -> int:
     parser.add_argument("--maps", type=int, default=3, help="Design study 40x40 maps (0: none)")
     parser.add_argument("--tabs", type=int, default=1, help="open each tab once (0: no tabs)")
     parser.add_argument("--app", default=str(APP), help="the app file to serve (default dashboard/app.py), e.g. an older commit's")
+    parser.add_argument("--viewport", default="1600x1000", help="the page's size, WIDTHxHEIGHT (a projector: 1280x720)")
     args = parser.parse_args()
+    width, height = (int(v) for v in args.viewport.lower().split("x"))
     exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
     os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
     # Bokeh's own session lifetime, as `make run` serves: a page's websocket may come seconds after its GET in a slow
@@ -208,7 +211,7 @@ def main() -> int:
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True,
                                          args=["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"])
-            page = browser.new_page(viewport={"width": 1600, "height": 1000}, accept_downloads=True)
+            page = browser.new_page(viewport={"width": width, "height": height}, accept_downloads=True)
             page.goto(server.url)
             page.wait_for_function(READY_JS, timeout=120_000)
             page.wait_for_function(IDLE_JS, timeout=60_000)
@@ -237,7 +240,8 @@ def main() -> int:
             browser.close()
     finally:
         server.stop()
-    print(f"headless Chromium, panel serve on one process, 2 cores (load average {os.getloadavg()[0]:.2f})")
+    print(f"headless Chromium at {width}x{height}, panel serve on one process, 2 cores, "
+          f"TANDEM_RIDE_SPEEDUPS={os.environ.get('TANDEM_RIDE_SPEEDUPS', '(unset: all)')} (load average {os.getloadavg()[0]:.2f})")
     print(f"{'measure':38s} {'measured':58s} {'goal':10s} {'ratio':>6s}  verdict")
     for name, measured, goal, ratio in rows:
         print(f"{name:38s} {measured:58s} {goal:10s} {ratio:6.2f}  {'OK' if ratio <= 1 else 'MISSED'}")

@@ -4,9 +4,11 @@ One change re-solves both compared variants (time response, frequency response,
 modes) and updates the views on screen (the schematic and the open tab; a
 hidden tab redraws when it is opened: that cost is printed per tab too).  The
 app is rendered into a Bokeh document first, so the updates pay the real
-model-change cost.
+model-change cost.  The speed-ups are installed as a served process installs
+them (``TANDEM_RIDE_SPEEDUPS``, default all).
 
     python benchmarks/bench_dashboard.py
+    TANDEM_RIDE_SPEEDUPS=0 python benchmarks/bench_dashboard.py
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 
+from dashboard import speedups  # noqa: E402
 from dashboard.app import TAB_INDEX, TABS, App  # noqa: E402
 
 GOAL_MS = 30.0
@@ -29,6 +32,8 @@ NONLINEAR_GOAL_MS = 60.0
 
 def main(repeats: int = 40) -> None:
     pn.extension("tabulator")
+    speedups.install()
+    print(f"speed-ups installed: {', '.join(speedups.installed()) or 'none'}")
     app = App()
     doc = Document()
     template = app.template()

@@ -19,7 +19,7 @@ if __package__ in (None, ""):  # run as a script by `panel serve`: make the proj
 
 from dashboard.controls import Controls  # noqa: E402
 from dashboard.design import OfflineFast  # noqa: E402  (a module of its own: `panel serve` runs this file anew for each session)
-from dashboard.kit import Kit, Message, looks, scratch_page  # noqa: E402
+from dashboard.kit import Kit, Message, layout_sheets, looks, scratch_page  # noqa: E402
 from dashboard.link import TAB_KEYS, LinkSync  # noqa: E402
 from dashboard.lifecycle import local_style_sheets, prepare_process, release  # noqa: E402  (imported now: it installs its render hook before any session renders)
 from dashboard.speedups import busy  # noqa: E402
@@ -155,7 +155,7 @@ class App:
         kit = self._kit
         top = kit.column([self.error.model, *kit.as_panes([self.schematic.layout])], sizing_mode="stretch_width", styles=STICKY,
                          margin=0)
-        return pn.Column(pn.pane.Bokeh(top, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets)), self.tabs,
+        return pn.Column(pn.pane.Bokeh(top, sizing_mode="stretch_width", stylesheets=layout_sheets(pn.Column)), self.tabs,
                          sizing_mode="stretch_width")
 
     def sidebar(self) -> list:

@@ -1,10 +1,11 @@
 """``tandem-ride``: the model's commands (:mod:`model.cli`) plus ``serve``, the dashboard from the installed package.
 
-``tandem-ride serve [--port N] [--address A] [--num-procs N] [--no-speedups]`` runs
-``panel serve`` on the installed ``dashboard/app.py`` with what ``make run`` uses:
+``tandem-ride serve [--port N] [--address A] [--num-procs N] [--no-speedups] [panel serve options]``
+runs ``panel serve`` on the installed ``dashboard/app.py`` with what ``make run`` uses:
 an exports directory served beside it (:mod:`dashboard.exports`) and the websocket
 origins of the address.  ``--no-speedups`` sets ``TANDEM_RIDE_SPEEDUPS=0``
-(:mod:`dashboard.speedups`).
+(:mod:`dashboard.speedups`).  Any other option goes to ``panel serve`` as it is
+(``--unused-session-lifetime 30000``, ``--warm``).
 """
 
 from __future__ import annotations
@@ -41,13 +42,13 @@ def _serve_parser() -> argparse.ArgumentParser:
 
 def serve_command(argv: Sequence[str]) -> tuple[list[str], argparse.Namespace]:
     """The ``panel serve`` command line for ``tandem-ride serve`` arguments, and the parsed arguments."""
-    args = _serve_parser().parse_args(argv)
+    args, panel_options = _serve_parser().parse_known_args(argv)
     origins = [f"127.0.0.1:{args.port}", f"localhost:{args.port}", *args.allow_websocket_origin]
     if args.address not in ("127.0.0.1", "localhost", "0.0.0.0", ""):
         origins.append(f"{args.address}:{args.port}")
     return [sys.executable, "-m", "panel", "serve", str(APP), "--address", args.address, "--port", str(args.port),
             "--num-procs", str(args.num_procs), "--static-dirs", f"{exports.ROUTE}={args.exports}",
-            *(f"--allow-websocket-origin={origin}" for origin in origins)], args
+            *(f"--allow-websocket-origin={origin}" for origin in origins), *panel_options], args
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -11,10 +11,14 @@ import panel as pn
 __all__ = ["OfflineFast"]
 
 
+_FAST_RESOURCES = getattr(pn.theme.Fast, "_resources", None)  # Panel's (private): read with a fallback
+
+
 class OfflineFast(pn.theme.Fast):
     """Panel's Fast design without its Google web font: a classroom network may have no internet."""
 
-    _resources = {key: value for key, value in pn.theme.Fast._resources.items() if key != "font"}
+    if isinstance(_FAST_RESOURCES, dict):
+        _resources = {key: value for key, value in _FAST_RESOURCES.items() if key != "font"}
 
 
 OfflineFast.__name__ = "Fast"  # Panel finds the design's bundled files by the class name

@@ -36,7 +36,7 @@ from panel.models.widgets import Button, CustomSelect, RadioButtonGroup, Tooltip
 from .design import OfflineFast
 from .reuse import copyable
 
-__all__ = ["Kit", "Merge", "Message", "looks", "markdown_html", "busy", "forget", "scratch_page"]
+__all__ = ["Kit", "Merge", "Message", "busy", "forget", "layout_sheets", "looks", "markdown_html", "scratch_page"]
 
 #: What a look keeps of Panel's rendered model: how it is drawn, not what it holds.
 _LOOK_PROPERTIES = ("stylesheets", "css_classes", "margin", "min_width", "align", "sizing_mode", "button_type", "disable_math",
@@ -136,10 +136,23 @@ def looks() -> dict[str, dict]:
     return out
 
 
+#: Panel's (private) Markdown helpers: what a Markdown pane renders, and its parser; read with a fallback.
+_MARKDOWN_TRANSFORM, _MARKDOWN_PARSER = "_transform_object", "_get_parser"
+
+
+def layout_sheets(layout: type) -> list:
+    """The style sheets of a Panel layout class (``pn.Column``), for a bare Bokeh layout drawn as it is."""
+    return list(getattr(layout, "_stylesheets", ()))  # Panel's (private): none if it moved
+
+
 @functools.lru_cache(maxsize=512)  # bounded: a message's text can differ each time
 def markdown_html(text: str) -> str:
     """Markdown as the (escaped) text of Panel's HTML model, as a Markdown pane renders it."""
-    return pn.pane.Markdown(text)._transform_object(text)["object"]
+    pane = pn.pane.Markdown(text)
+    transform = getattr(pane, _MARKDOWN_TRANSFORM, None)  # cheaper than rendering the pane
+    if transform is not None:
+        return transform(text)["object"]
+    return pane.get_root().text
 
 
 class Message:
@@ -179,7 +192,10 @@ class Message:
 
 @functools.cache
 def _tooltip_html(text: str) -> str:
-    return pn.pane.Markdown._get_parser("markdown-it", (), False).render(text)
+    parser = getattr(pn.pane.Markdown, _MARKDOWN_PARSER, None)
+    if parser is None:
+        return html.unescape(markdown_html(text))
+    return parser("markdown-it", (), False).render(text)
 
 
 def tooltip(text: str) -> Tooltip:
@@ -227,8 +243,8 @@ class Kit:
         state must not live on with it.
         """
         for model in self._bound:
-            model._callbacks.clear()
-            model._event_callbacks.clear()
+            for callbacks in ("_callbacks", "_event_callbacks"):  # Bokeh's (private): no public call drops them all
+                getattr(model, callbacks, {}).clear()
         self._bound.clear()
 
     # -- looks --------------------------------------------------------------------

@@ -228,3 +228,16 @@ def test_a_failed_apply_still_counts_as_the_last_one():
     with pytest.raises(ValueError):
         merge(3)
     assert seen == [1, 2, 3]
+
+
+def test_without_panels_private_markdown_helpers_the_text_is_the_same(monkeypatch):
+    """markdown_html and the tooltips fall back to Panel's public rendering when its private helpers are gone
+    (simulated: each is looked up by another name)."""
+    from dashboard import kit
+
+    texts = ["plain words", "**bold** and `code`, k_Ls [N/m]", "a list:\n\n- one\n- two", "x < y & z"]
+    own = [(kit.markdown_html.__wrapped__(t), kit._tooltip_html.__wrapped__(t)) for t in texts]
+    monkeypatch.setattr(kit, "_MARKDOWN_TRANSFORM", "_renamed_upstream")
+    monkeypatch.setattr(kit, "_MARKDOWN_PARSER", "_renamed_upstream")
+    fallback = [(kit.markdown_html.__wrapped__(t), kit._tooltip_html.__wrapped__(t)) for t in texts]
+    assert fallback == own

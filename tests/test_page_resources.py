@@ -1,23 +1,20 @@
-"""The speed-ups page_memo and bokehjs_repaints (dashboard.speedups.page): a page's resources, memoized, are what Panel bundles for it (then the dashboard's own
-script), whatever it depends on."""
+"""The speed-up bokehjs_repaints (dashboard.speedups.bokehjs): a served page's resources are what Panel bundles for
+it, then the dashboard's script; the script's CSS-variable fix is right only while no style defines one."""
 
 from __future__ import annotations
 
 import panel as pn
 from bokeh.document import Document
-from bokeh.core import has_props
-from bokeh.models import Div
 from bokeh.resources import Resources
 from panel.io.resources import bundle_resources
 from panel.io.state import set_curdoc
 
 from dashboard import speedups
 from dashboard.speedups.bokehjs import PAGE_JS
-from dashboard.speedups.page import page_bundle
 
 
 def _fields(bundle, ours: bool = False) -> tuple:
-    """The bundle's parts; ``ours``: a memoized bundle, whose scripts end with the dashboard's (checked, then left out)."""
+    """The bundle's parts; ``ours``: a served page's, whose scripts end with the dashboard's (checked, then left out)."""
     js_raw = list(bundle.js_raw)
     if ours:
         assert js_raw[-1] == PAGE_JS and PAGE_JS not in js_raw[:-1], "the dashboard's script is not the page's last"
@@ -26,27 +23,23 @@ def _fields(bundle, ours: bool = False) -> tuple:
             bundle.js_module_exports)
 
 
-def test_the_memoized_bundle_is_panels_and_follows_what_it_depends_on(monkeypatch):
+def test_a_served_pages_bundle_is_panels_then_the_dashboards_script():
+    import panel.io.server as panel_server
+
     from dashboard.app import App
 
     doc = Document()
     resources = Resources(mode="server", root_url="/")
-    with set_curdoc(doc), speedups.only(["page_memo", "bokehjs_repaints"]):
+    with set_curdoc(doc):
         App().template().server_doc(doc)
-        first = page_bundle(doc.roots, resources)
-        assert _fields(first, ours=True) == _fields(bundle_resources(doc.roots, resources))
-        assert page_bundle(doc.roots, resources) is first  # kept
-        # Panel's settings: an extra style sheet is in the next page's bundle, as in Panel's own
-        with pn.config.set(css_files=["https://example.org/extra.css"]):
-            extra = page_bundle(doc.roots, resources)
-            assert _fields(extra, ours=True) == _fields(bundle_resources(doc.roots, resources)) != _fields(first, ours=True)
-        # the server's resources: another mode is another bundle
-        cdn = Resources(mode="cdn")
-        assert _fields(page_bundle(doc.roots, cdn), ours=True) == _fields(bundle_resources(doc.roots, cdn)) != _fields(first, ours=True)
-        # a model class defined later (it may need scripts of its own): worked out again
-        monkeypatch.setitem(has_props._default_resolver._known_models, "tests.Later", Div)
-        later = page_bundle(doc.roots, resources)
-        assert later is not first and _fields(later, ours=True) == _fields(bundle_resources(doc.roots, resources))
+        with speedups.only(["bokehjs_repaints"]):
+            served = panel_server.bundle_resources  # as Panel's page rendering looks it up
+            assert _fields(served(doc.roots, resources), ours=True) == _fields(bundle_resources(doc.roots, resources))
+            with pn.config.set(css_files=["https://example.org/extra.css"]):  # Panel's settings, as in Panel's own
+                assert _fields(served(doc.roots, resources), ours=True) == _fields(bundle_resources(doc.roots, resources))
+        with speedups.only([]):
+            assert panel_server.bundle_resources is bundle_resources
+            assert PAGE_JS not in panel_server.bundle_resources(doc.roots, resources).js_raw
 
 
 def test_no_style_of_the_page_defines_a_bokeh_css_variable(whole_page):

@@ -398,10 +398,12 @@ def _page_is_whole(client) -> None:
     assert len(tabs.tabs) == 9
 
 
-def test_a_speed_up_for_other_framework_versions_is_skipped_with_a_warning_and_the_app_serves(tmp_path, monkeypatch,
-                                                                                               caplog):
-    """Bokeh 3.8.2 (as a clean install could resolve) is outside every Bokeh speed-up's verified versions: each is
-    skipped with one warning, Bokeh validates documents as by default, and the page is whole."""
+@pytest.mark.parametrize("package, version", [("bokeh", "3.8.2"), ("panel", "1.10.0"), ("tornado", "6.5.2")])
+def test_a_speed_up_for_other_framework_versions_is_skipped_with_a_warning_and_the_app_serves(package, version, tmp_path,
+                                                                                               monkeypatch, caplog):
+    """A framework version outside a speed-up's verified ones (Bokeh 3.8.2, as a clean install could resolve before
+    the bounds; the next Panel or Tornado minor): each such speed-up is skipped with one warning naming the version,
+    the others install, Bokeh validates documents unless document_checks is installed, and the page is whole."""
     import urllib.request
 
     from bokeh.settings import settings as bokeh_settings
@@ -409,7 +411,7 @@ def test_a_speed_up_for_other_framework_versions_is_skipped_with_a_warning_and_t
     from dashboard import speedups
 
     real = speedups._installed_version
-    monkeypatch.setattr(speedups, "_installed_version", lambda package: "3.8.2" if package == "bokeh" else real(package))
+    monkeypatch.setattr(speedups, "_installed_version", lambda name: version if name == package else real(name))
     with caplog.at_level("WARNING", logger="dashboard.speedups"), _served(tmp_path, monkeypatch, "1") as srv:
         assert urllib.request.urlopen(srv.url, timeout=TIMEOUT).status == 200
         client = _open(srv.url)
@@ -417,34 +419,39 @@ def test_a_speed_up_for_other_framework_versions_is_skipped_with_a_warning_and_t
             _page_is_whole(client)
         finally:
             client.close()
-        bokeh_ones = {s.name for s in speedups.SPEEDUPS if "bokeh" in s.verified}
-        skipped = {r.getMessage().split()[1] for r in caplog.records if "skipped" in r.getMessage()}
-        assert skipped == bokeh_ones and all("bokeh 3.8.2 is not among the verified 3.9" in r.getMessage()
-                                              for r in caplog.records if "skipped" in r.getMessage())
-        assert set(speedups.installed()) == {s.name for s in speedups.SPEEDUPS} - bokeh_ones
-        assert bokeh_settings.perform_document_validation() is True  # Bokeh's default, kept
+        affected = {s.name for s in speedups.SPEEDUPS if package in s.verified}
+        warnings = [r.getMessage() for r in caplog.records if "skipped" in r.getMessage()]
+        assert affected and {w.split()[1] for w in warnings} == affected and len(warnings) == len(affected)
+        assert all(f"{package} {version} is not among the verified" in w for w in warnings)
+        assert set(speedups.installed()) == {s.name for s in speedups.SPEEDUPS} - affected
+        assert bokeh_settings.perform_document_validation() is ("document_checks" in affected)
 
 
 def test_a_speed_up_missing_a_private_name_is_skipped_with_a_warning_and_the_app_serves(tmp_path, monkeypatch, caplog):
-    """Where a private name a speed-up needs is gone upstream (simulated: each looks one more name up), it leaves
-    the framework as it was, with one warning, and the page is whole."""
+    """Where a private name a speed-up needs is gone upstream (simulated: each looks one more name up, which does not
+    exist), it leaves the framework as it was, with one warning naming it, and the page is whole."""
+    import panel.io.server as panel_server
+    from bokeh.core.has_props import HasProps
     from bokeh.core.serialization import Serializer
 
     from dashboard import speedups
-    from dashboard.speedups import bokeh_wire, design, prototypes, warm
+    from dashboard.speedups import bokeh_models, bokeh_wire, bokehjs, busy, checks, design, prototypes, warm, websocket
 
-    encode = Serializer.encode
-    monkeypatch.setattr(bokeh_wire, "_SERIALIZER_STATE", (*bokeh_wire._SERIALIZER_STATE, "_renamed_upstream"))
-    monkeypatch.setattr(prototypes, "_BOOKKEEPING", prototypes._BOOKKEEPING | {"_renamed_upstream"})
-    monkeypatch.setattr(warm, "_REGISTRIES", (*warm._REGISTRIES, "_renamed_upstream"))
-    monkeypatch.delattr(design, "_get_modifiers", raising=True)  # a speed-up module that no longer matches at all
+    gone = "_renamed_upstream"
+    for module, names in ((bokeh_models, "_WALKS"), (bokeh_wire, "_SERIALIZER_STATE"), (checks, "_SETTINGS"),
+                          (bokehjs, "_PANEL_NAMES"), (busy, "_PANEL_NAMES"), (websocket, "_BOKEH_METHODS"),
+                          (websocket, "_TORNADO_FIELDS"), (warm, "_REGISTRIES")):
+        monkeypatch.setattr(module, names, (*getattr(module, names), gone))
+    monkeypatch.setattr(prototypes, "_BOOKKEEPING", prototypes._BOOKKEEPING | {gone})
+    monkeypatch.setattr(design, "_PANEL_METHOD", gone)
+    upstream = (HasProps.__init__, Serializer.encode, panel_server.bundle_resources)
     with caplog.at_level("WARNING", logger="dashboard.speedups"), _served(tmp_path, monkeypatch, "1") as srv:
         client = _open(srv.url)
         try:
             _page_is_whole(client)
         finally:
             client.close()
-        skipped = {r.getMessage().split()[1] for r in caplog.records if "skipped" in r.getMessage()}
-        assert skipped == {"bokeh_wire", "prototypes", "warm", "design_memo"}, caplog.text
-        assert "_renamed_upstream" in caplog.text and Serializer.encode is encode
-        assert "bokeh_models" in speedups.installed() and "bokeh_wire" not in speedups.installed()
+        warnings = [r.getMessage() for r in caplog.records if "skipped" in r.getMessage()]
+        assert {w.split()[1] for w in warnings} == {s.name for s in speedups.SPEEDUPS} and len(warnings) == len(speedups.SPEEDUPS)
+        assert all(gone in w for w in warnings), warnings
+        assert speedups.installed() == () and (HasProps.__init__, Serializer.encode, panel_server.bundle_resources) == upstream

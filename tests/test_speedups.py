@@ -17,7 +17,7 @@ ALL = tuple(s.name for s in speedups.SPEEDUPS)
 @pytest.mark.parametrize("value, expected", [
     ("", ALL), ("1", ALL), ("all", ALL), ("0", ()), ("off", ()), ("none", ()),
     ("busy,warm", ("busy", "warm")),
-    ("-busy, -page_memo", tuple(name for name in ALL if name not in ("busy", "page_memo"))),
+    ("-busy, -warm", tuple(name for name in ALL if name not in ("busy", "warm"))),
 ])
 def test_the_environment_picks_the_speed_ups(value, expected):
     assert tuple(s.name for s in speedups.selected(value)) == expected

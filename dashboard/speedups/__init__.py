@@ -13,7 +13,7 @@ session fail. Each :class:`SpeedUp`:
 
 ``TANDEM_RIDE_SPEEDUPS`` picks them: unset, ``1`` or ``all`` for every one; ``0``
 (or ``off``, ``none``) for none; a comma list of names for those only, or of
-``-name`` for all but those (``TANDEM_RIDE_SPEEDUPS=-busy,-page_memo``).  With none
+``-name`` for all but those (``TANDEM_RIDE_SPEEDUPS=-busy,-warm``).  With none
 installed, Bokeh validates every document as it does by default.
 
 What each replaces upstream, and what would retire it, is in ``docs/upstream.md``.
@@ -80,9 +80,7 @@ SPEEDUPS: tuple[SpeedUp, ...] = (
             "no per-session document validation and error diagnostics (the suite validates the whole page)"),
     SpeedUp("design_memo", "design", PANEL_19,
             "the design's per-component modifiers computed once per component type"),
-    SpeedUp("page_memo", "page", {**BOKEH_39, **PANEL_19},
-            "a page's script and style-sheet list worked out once per configuration"),
-    SpeedUp("bokehjs_repaints", "page", {**BOKEH_39, **PANEL_19},
+    SpeedUp("bokehjs_repaints", "bokehjs", {**BOKEH_39, **PANEL_19},
             "four BokehJS repaint costs fixed by a page script (legends, style sheets, renderer places, CSS variables)"),
     SpeedUp("busy", "busy", PANEL_19,
             "each session's busy spinner shows its own work, not every session's"),

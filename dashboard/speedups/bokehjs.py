@@ -1,45 +1,34 @@
-"""Four BokehJS 3.9 repaint costs, fixed by a script of the page run before its document is built.
+"""Speed-up ``bokehjs_repaints``: four BokehJS 3.9 repaint costs, fixed by a page script run before the document.
 
-A slider update changes ~20 traces in ~10 plots, and BokehJS then did far more than
-draw them (measured with Chromium's profiler on the served page):
+A slider update changes ~20 traces in ~10 plots; BokehJS then also:
 
-- **Legends rebuilt.**  A legend re-renders its items (new DOM, a new swatch canvas
-  each, then a style recalculation) whenever any model reachable from them changes:
-  ``on_transitive_change(items, ..., {recursive: true})``.  From an item, that is its
-  renderers, their data sources and, through the sources' callbacks (the browser's
-  y-range fit), every trace and range of the page: each update rebuilt every legend
-  several times, ~80 ms of a key press's repaint.  A legend shows its items and their
-  renderers' state (label, visibility, glyph), so here it follows those models only;
-  its swatches are repainted with the plot as before.
-- **Unchanged style sheets rewritten.**  Each repaint wrote every plot's inline
-  ``<style>`` again, mostly with the text it held; each write invalidated the page's
-  styles, and the plots' visuals then read CSS variables (``getComputedStyle``), one
-  forced style recalculation each.  An unchanged text is no longer written.
-- **Renderers placed through style sheets.**  Every renderer is also an element, placed
-  over what it draws by rewriting a ``<style>`` of its own at each paint; a line's box
-  is its data's extent, so every changed trace rewrote one, and the next plot's visuals
-  recalculated the page's styles again.  A renderer drawn in a plot's frame (not in a
-  side panel) is placed by its element's inline style instead (the same box), which
-  invalidates that element alone.
-- **CSS variables looked up for every visual.**  Every line, fill and text property a
-  plot paints is first looked up as a CSS variable (``--bk-line-color``, ...) on its
-  view's element, ``getComputedStyle(el).getPropertyValue``: ~2,900 look-ups per update,
-  ~1,350 of them distinct, each forcing the style recalculation a DOM change before it
-  left.  No style sheet of Bokeh, Panel or this dashboard defines a ``--bk-`` variable
-  (``tests/test_page_resources.py``, and the served page in ``tests/browser``), so
-  every look-up found nothing: it now finds nothing at once, and the models' values
-  apply as before.  Measured in one page, updates alternated with and without it: the
-  repaint ~10-16 ms shorter (57-75 → 47-59 ms).
+- **rebuilt every legend**: a legend re-renders its items whenever any model
+  reachable from them changes (``on_transitive_change(items, ..., {recursive: true})``),
+  which through the sources' callbacks is every trace and range of the page.  Here
+  it follows its items and their renderers only (what it shows);
+- **rewrote unchanged style sheets**: each repaint wrote every plot's inline
+  ``<style>`` again, invalidating the page's styles; an unchanged text is no longer written;
+- **placed renderers through style sheets**: a renderer in a plot's frame is placed by
+  its element's inline style instead (the same box), invalidating that element alone;
+- **looked every visual property up as a CSS variable** (``--bk-line-color``, ...):
+  ~2,900 ``getComputedStyle`` look-ups per update, each forcing a style recalculation.
+  No style sheet of Bokeh, Panel or this dashboard defines a ``--bk-`` variable
+  (``tests/test_page_resources.py``), so the look-up now finds nothing at once.
 
-Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as it
-is (a console debug message): a newer BokehJS loses the speed, not the page.
+Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as
+it is (a console debug message): a newer BokehJS loses the speed, not the page.
 ``tests/browser`` checks that each acts.  The script is added to every served page's
-scripts by :mod:`dashboard.speedups.page`.
+scripts, after BokehJS's own and before the document's: Panel's page rendering looks
+``panel.io.server.bundle_resources`` up for each page, and :func:`install` wraps it.
 """
 
 from __future__ import annotations
 
-__all__ = ["PAGE_JS"]
+import copy
+
+import panel.io.server as panel_server
+
+__all__ = ["PAGE_JS", "install", "page_bundle", "uninstall"]
 
 #: ``fix(module, name, method, flag, make)``: ``name.prototype[method] = make(original)`` once, flagged ``flag``
 #: (read by the browser tests); if the module, class or method is not there, BokehJS is left as it is.
@@ -103,3 +92,27 @@ fix("core/visuals/visual", "VisualProperties", "_get_css_value", "_reads_no_css_
 
 #: The page's script (after BokehJS's own, before the document is embedded): the four fixes.
 PAGE_JS = "{" + _FIX_JS + _LEGEND_JS + _STYLES_JS + _PLACES_JS + _CSS_VARIABLES_JS + "}"  # a block: ``fix`` stays the script's own
+
+
+#: The Panel function wrapped (looked up by name: a missing one raises before anything changes).
+_PANEL_NAMES = ("bundle_resources",)
+_PANEL: list = []  # Panel's own bundle_resources, while installed
+
+
+def page_bundle(roots, resources, notebook: bool = False, reloading: bool = False, enable_mathjax="auto"):
+    """Panel's ``bundle_resources``, with :data:`PAGE_JS` after BokehJS and its settings."""
+    bundle = copy.copy(_PANEL[0](roots, resources, notebook=notebook, reloading=reloading, enable_mathjax=enable_mathjax))
+    bundle.js_raw = [*bundle.js_raw, PAGE_JS]
+    return bundle
+
+
+def install(name: str = "bokehjs_repaints") -> None:
+    if not _PANEL:
+        (bundle,) = (getattr(panel_server, panel_name) for panel_name in _PANEL_NAMES)
+        _PANEL.append(bundle)
+        panel_server.bundle_resources = page_bundle
+
+
+def uninstall(name: str = "bokehjs_repaints") -> None:
+    if _PANEL:
+        panel_server.bundle_resources = _PANEL.pop()

@@ -31,6 +31,8 @@ _spinners: "weakref.WeakKeyDictionary[Document, weakref.ref]" = weakref.WeakKeyD
 _running: "weakref.WeakKeyDictionary[Document, set[str]]" = weakref.WeakKeyDictionary()
 _owner: dict[str, "weakref.ref[Document]"] = {}  # a running event's session document
 _panel: dict[str, object] = {}  # Panel's own handlers, while installed
+#: Panel's private names this replaces or edits.
+_PANEL_NAMES = ("_add_busy_event", "_remove_busy_event", "_indicators")
 
 
 def attach(doc: Document, spinner) -> None:
@@ -82,7 +84,7 @@ def install(name: str = "busy") -> None:
     with _LOCK:
         if _panel:
             return
-        add, remove, _ = pn_state._add_busy_event, pn_state._remove_busy_event, pn_state._indicators  # or raise here
+        add, remove, _ = (getattr(pn_state, name) for name in _PANEL_NAMES)  # a missing one raises here
         _panel["add"], _panel["remove"] = add, remove
         pn_state._add_busy_event = _add_busy_event
         pn_state._remove_busy_event = _remove_busy_event

@@ -28,12 +28,14 @@ def _get_modifiers(cls, viewable, theme=None, isolated=True):
 
 
 _PANEL: list = []
+#: The Panel method this replaces for the dashboard's design.
+_PANEL_METHOD = "_get_modifiers"
 
 
 def install(name: str = "design_memo") -> None:
-    original = pn.theme.Design.__dict__["_get_modifiers"]  # a missing one raises before anything changes
+    original = vars(pn.theme.Design).get(_PANEL_METHOD)
     if not isinstance(original, classmethod):
-        raise TypeError("Panel's Design._get_modifiers is no longer a classmethod")
+        raise AttributeError(f"Panel's Design has no classmethod {_PANEL_METHOD}")
     _PANEL[:] = [original]
     OfflineFast._get_modifiers = classmethod(_get_modifiers)
 

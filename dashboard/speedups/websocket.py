@@ -26,6 +26,10 @@ from tornado.websocket import WebSocketClosedError, WebSocketProtocol13
 __all__ = ["install", "uninstall"]
 
 log = logging.getLogger(__name__)
+#: The fields of Tornado's websocket protocol that the one-write path reads and writes.
+_TORNADO_FIELDS = ("_compressor", "mask_outgoing", "stream", "_wire_bytes_out")
+#: Bokeh's websocket handler method each of the two wraps.
+_BOKEH_METHODS = ("open", "send_message")
 
 
 def websockets_without_delay() -> None:
@@ -39,6 +43,8 @@ def websockets_without_delay() -> None:
     """
     from bokeh.server.views.ws import WSHandler
 
+    for name in _BOKEH_METHODS:
+        getattr(WSHandler, name)  # a missing one raises before anything changes
     if getattr(WSHandler.open, "_sets_nodelay", False):
         return
     bokeh_open = WSHandler.open
@@ -153,7 +159,7 @@ def websocket_messages_in_one_write() -> None:
     global _PANEL_DISPATCH, _BOKEH_SEND_MESSAGE
     # the fields written here are those Tornado's protocol sets up
     probe = {*WebSocketProtocol13.__init__.__code__.co_names, *WebSocketProtocol13.__mro__[1].__init__.__code__.co_names}
-    missing = [name for name in ("_compressor", "mask_outgoing", "stream", "_wire_bytes_out") if name not in probe]
+    missing = [name for name in _TORNADO_FIELDS if name not in probe]
     if missing:
         raise AttributeError(f"Tornado's WebSocketProtocol13 no longer sets {', '.join(missing)}")
     if panel_document.dispatch_tornado is not dispatch_in_one_write:

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 import panel as pn
-from bokeh.models import (AllIndices, AllLabels, BasicTicker, BasicTickFormatter, BoxAnnotation, BoxZoomTool, CategoricalAxis,
+from bokeh.models import (AllIndices, AllLabels, BasicTicker, BasicTickFormatter, BoxZoomTool, CategoricalAxis,
                           CategoricalScale, CategoricalTicker, CategoricalTickFormatter, CDSView, ColumnDataSource, CustomAction,
                           CustomJS, DataRange1d, Div, FactorRange, Grid, HoverTool, Legend, Line, LinearAxis, LinearScale, LogAxis,
                           LogScale, LogTicker, LogTickFormatter, PanTool, Plot, ResetTool, Title, Toolbar, UnionRenderers,
@@ -246,7 +246,8 @@ class FigureParts:
 
     def box_zoom(self) -> BoxZoomTool:
         """A box zoom tool (its overlay is per tool: each plot draws its own drag box)."""
-        overlay = BoxAnnotation(**DEFAULT_BOX_ZOOM_OVERLAY._kwargs, handles=self.box_handles)
+        overlay = DEFAULT_BOX_ZOOM_OVERLAY()  # Bokeh's default overlay, made as bokeh.plotting makes it
+        overlay.handles = self.box_handles
         return BoxZoomTool(dimensions="both", overlay=overlay)  # as bokeh.plotting makes "box_zoom"
 
 

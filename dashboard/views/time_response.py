@@ -8,7 +8,7 @@ import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, CustomJS, LegendItem, Line, Range1d, Span
 
-from ..kit import Kit
+from ..kit import Kit, layout_sheets
 from ..reuse import prototype
 from .base import TabView
 from .contact_strip import ContactStrip
@@ -183,7 +183,7 @@ class TimeResponseView(TabView):
 
     def __panel__(self):
         kit = Kit()
-        grid = kit.grid(self.figures, ncols=2, sizing_mode="stretch_width", stylesheets=list(pn.GridBox._stylesheets))
+        grid = kit.grid(self.figures, ncols=2, sizing_mode="stretch_width", stylesheets=layout_sheets(pn.GridBox))
         # one pane, drawn as Panel's Column of the caption's pane and the grid's
         return pn.pane.Bokeh(kit.column([*kit.as_panes([self.caption.div]), grid], sizing_mode="stretch_width"),
-                             sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))
+                             sizing_mode="stretch_width", stylesheets=layout_sheets(pn.Column))

@@ -24,7 +24,7 @@ from model.system import same_content
 from model.variants import VARIANTS
 
 from ...after_change import AfterChange
-from ...kit import Kit, tooltip
+from ...kit import Kit, layout_sheets, tooltip
 from ...reuse import prototype
 from ...lifecycle import when_closed
 from ...state import SessionState
@@ -362,5 +362,5 @@ class SchematicView(pn.viewable.Viewer):
 
     def __panel__(self):
         if self._layout is None:
-            self._layout = pn.pane.Bokeh(self.layout, sizing_mode="stretch_width", stylesheets=list(pn.Column._stylesheets))
+            self._layout = pn.pane.Bokeh(self.layout, sizing_mode="stretch_width", stylesheets=layout_sheets(pn.Column))
         return self._layout
