@@ -160,12 +160,6 @@ def server(request, tmp_path, monkeypatch):
         yield srv
 
 
-@pytest.fixture
-def server_with_speedups(tmp_path, monkeypatch):
-    with _served(tmp_path, monkeypatch, "1") as srv:
-        yield srv
-
-
 def test_closed_sessions_are_released(server):
     from panel.links import Callback
 
@@ -222,24 +216,6 @@ def test_closed_sessions_are_released(server):
         return all(r() is None for r in refs)
 
     _wait(none_left, "the last session's SessionState to be collected", timeout=20)
-
-
-def test_websockets_send_without_nagle_delay(server_with_speedups):
-    server = server_with_speedups
-    """Every served websocket has TCP_NODELAY: a message's small frames are not held for the browser's delayed ACK."""
-    import urllib.request
-
-    # as a browser does: the page first (its session runs the app, which prepares the process), then the websocket
-    urllib.request.urlopen(server.url, timeout=TIMEOUT).read()
-    client = _open(server.url)
-    try:
-        connections = list(server.server._tornado._clients)
-        assert connections, "no websocket connection on the server"
-        for connection in connections:
-            sock = connection._socket.ws_connection.stream.socket
-            assert sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY)
-    finally:
-        client.close()
 
 
 def test_each_served_session_has_its_own_spinner(server):

@@ -56,7 +56,7 @@ def test_every_speed_up_installs_on_the_locked_versions_and_uninstalls_to_the_fr
 
     def upstream():
         return (HasProps.__init__, Serializer.encode, panel_server.bundle_resources, panel_document.dispatch_tornado,
-                WSHandler.open, WSHandler.send_message, function(pn_state._add_busy_event),
+                WSHandler.send_message, function(pn_state._add_busy_event),
                 function(OfflineFast._get_modifiers), reuse._copier, bokeh_settings.perform_document_validation())
 
     with speedups.only([]):

@@ -84,8 +84,6 @@ SPEEDUPS: tuple[SpeedUp, ...] = (
             "four BokehJS repaint costs fixed by a page script (legends, style sheets, renderer places, CSS variables)"),
     SpeedUp("busy", "busy", PANEL_19,
             "each session's busy spinner shows its own work, not every session's"),
-    SpeedUp("websocket_nodelay", "websocket", TORNADO,
-            "websockets without Nagle's delay"),
     SpeedUp("websocket_one_write", "websocket", TORNADO,
             "a message's websocket frames written in one go"),
     SpeedUp("warm", "warm", PANEL_19,

@@ -1,21 +1,18 @@
-"""Speed-ups ``websocket_nodelay`` and ``websocket_one_write``: how a served session's messages reach the browser.
+"""Speed-up ``websocket_one_write``: a served session's messages reach the browser in one write each.
 
-- ``websocket_nodelay``: Bokeh writes one message as several websocket frames, and
-  Tornado leaves Nagle's algorithm on, so a small frame waited for the browser's
-  delayed acknowledgement (40 ms on Linux).  Every server websocket gets
-  ``set_nodelay(True)`` (Tornado's public call) as it opens.
-- ``websocket_one_write``: Bokeh sends a message as 3 frames plus 2 per binary
-  buffer (a change's traces are ~40 buffers; the page's document ~570 frames), each
-  a socket write and an asyncio task.  The same frames, in the same order, are
-  written in one go; with compression negotiated, Panel's and Bokeh's own functions
-  write them.  The frames are built here (RFC 6455 5.2) on Tornado's private stream
-  fields, verified per Tornado minor version.
+Bokeh sends a message as 3 frames plus 2 per binary
+buffer (a change's traces are ~40 buffers; the page's document ~570 frames), each
+a socket write and an asyncio task.  The same frames, in the same order, are
+written in one go; with compression negotiated, Panel's and Bokeh's own functions
+write them.  The frames are built here (RFC 6455 5.2) on Tornado's private stream
+fields, verified per Tornado minor version.  One write per message also keeps
+Nagle's algorithm from holding a message's small frames for the browser's delayed
+acknowledgement.
 """
 
 from __future__ import annotations
 
 import asyncio
-import functools
 import json
 import logging
 import struct
@@ -28,34 +25,8 @@ __all__ = ["install", "uninstall"]
 log = logging.getLogger(__name__)
 #: The fields of Tornado's websocket protocol that the one-write path reads and writes.
 _TORNADO_FIELDS = ("_compressor", "mask_outgoing", "stream", "_wire_bytes_out")
-#: Bokeh's websocket handler method each of the two wraps.
-_BOKEH_METHODS = ("open", "send_message")
-
-
-def websockets_without_delay() -> None:
-    """Set TCP_NODELAY on every Bokeh server websocket as it opens (tornado's ``set_nodelay``).
-
-    Bokeh writes one message as several websocket frames (header, metadata, content, then
-    each binary buffer), and tornado leaves Nagle's algorithm on: a frame smaller than the
-    segment size waits until the browser acknowledges the previous one, and the browser
-    delays that acknowledgement (40 ms on Linux).  A slider's new traces reached the browser
-    ~40 ms after the server had written them.  Idempotent.
-    """
-    from bokeh.server.views.ws import WSHandler
-
-    for name in _BOKEH_METHODS:
-        getattr(WSHandler, name)  # a missing one raises before anything changes
-    if getattr(WSHandler.open, "_sets_nodelay", False):
-        return
-    bokeh_open = WSHandler.open
-
-    @functools.wraps(bokeh_open)
-    def open_without_delay(self, *args, **kwargs):
-        self.set_nodelay(True)
-        return bokeh_open(self, *args, **kwargs)
-
-    open_without_delay._sets_nodelay = True
-    WSHandler.open = open_without_delay
+#: Bokeh's and Panel's functions replaced.
+_BOKEH_METHODS = ("send_message",)
 
 
 def _frame(opcode: int, payload: bytes) -> tuple[bytes, bytes]:
@@ -157,6 +128,8 @@ def websocket_messages_in_one_write() -> None:
     from bokeh.server.views.ws import WSHandler
 
     global _PANEL_DISPATCH, _BOKEH_SEND_MESSAGE
+    for name in _BOKEH_METHODS:
+        getattr(WSHandler, name)  # a missing one raises before anything changes
     # the fields written here are those Tornado's protocol sets up
     probe = {*WebSocketProtocol13.__init__.__code__.co_names, *WebSocketProtocol13.__mro__[1].__init__.__code__.co_names}
     missing = [name for name in _TORNADO_FIELDS if name not in probe]
@@ -174,19 +147,15 @@ _PANEL_DISPATCH = None
 _BOKEH_SEND_MESSAGE = None
 
 
-def install(name: str) -> None:
-    (websockets_without_delay if name == "websocket_nodelay" else websocket_messages_in_one_write)()
+def install(name: str = "websocket_one_write") -> None:
+    websocket_messages_in_one_write()
 
 
-def uninstall(name: str) -> None:
+def uninstall(name: str = "websocket_one_write") -> None:
     import panel.io.document as panel_document
     from bokeh.server.views.ws import WSHandler
 
     global _PANEL_DISPATCH, _BOKEH_SEND_MESSAGE
-    if name == "websocket_nodelay":
-        if getattr(WSHandler.open, "_sets_nodelay", False):
-            WSHandler.open = WSHandler.open.__wrapped__
-        return
     if _PANEL_DISPATCH is not None:
         panel_document.dispatch_tornado, _PANEL_DISPATCH = _PANEL_DISPATCH, None
     if _BOKEH_SEND_MESSAGE is not None:
