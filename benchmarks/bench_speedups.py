@@ -119,18 +119,20 @@ async def run(args) -> None:
 
 
 #: The speed-ups that act on building and sending a page, which --in-process measures.
-IN_PROCESS = ("bokeh_models", "bokeh_wire", "prototypes", "document_checks", "design_memo")
+IN_PROCESS = ("bokeh_models", "bokeh_wire", "prototypes", "document_checks")
 
 
 def in_process(args) -> None:
-    """A new session's page, built and sent in this process, each configuration in turn in every round.
+    """A new session's page built and sent, and a slider change, in this process, each configuration in turn.
 
     What the server does for a session but the websocket: the app's page built into a new document (Panel
     registering its callbacks, as with Bokeh's error diagnostics), Bokeh's validation (when its setting is on),
     the page's resource bundle (``panel.io.server.bundle_resources``, as Panel's page rendering looks it up), and
-    the document serialized into the PULL-DOC reply.  Configurations alternate within each round, in a shuffled
+    the document serialized into the PULL-DOC reply; then one slider change (a new solve and every view's update,
+    without the session's busy indicator, which only a served session has) and its PATCH-DOC.  Configurations alternate within each round, in a shuffled
     order, so that drift falls on all alike; process CPU time (``time.process_time``).
     """
+    import itertools
     import random
 
     import panel as pn
@@ -150,7 +152,8 @@ def in_process(args) -> None:
     configs = {"all on": everything, **{f"without {name}": everything - {name} for name in IN_PROCESS}, "all off": set()}
     protocol, resources = Protocol(), Resources(mode="server", root_url="/")
 
-    def session() -> float:
+    def session() -> tuple[float, float]:
+        """One session's page built and sent, then one k_Ls slider change and its patch: CPU seconds of each."""
         doc = Document()
         t0 = time.process_time()
         with set_curdoc(doc):
@@ -162,11 +165,20 @@ def in_process(args) -> None:
             panel_server.bundle_resources(doc.roots, resources)
             reply = protocol.create("PULL-DOC-REPLY", "request", doc)
             _ = reply.header_json, reply.metadata_json, reply.content_json
-        spent = time.process_time() - t0
+            built = time.process_time() - t0
+            events = []
+            doc.callbacks.on_change(events.append)
+            slider = next(m for m in doc.models if getattr(m, "title", None) == "k_Ls [N/m]")
+            t0 = time.process_time()
+            slider.value = slider.value + next(new_values)  # never set before: a new solve, not a shared one
+            patch = protocol.create("PATCH-DOC", events)
+            _ = patch.header_json, patch.metadata_json, patch.content_json
+            changed = time.process_time() - t0
         forget(doc, page)
-        return spent
+        return built, changed
 
-    times: dict[str, list[float]] = {label: [] for label in configs}
+    new_values = itertools.count(1.0)
+    times: dict[str, list[tuple[float, float]]] = {label: [] for label in configs}
     rng = random.Random(1)
     for r in range(args.warmup_rounds + args.rounds):
         order = list(configs)
@@ -176,13 +188,14 @@ def in_process(args) -> None:
                 spent = session()
             if r >= args.warmup_rounds:
                 times[label].append(spent)
-    on = statistics.median(times["all on"])
-    print(f"a session's page built and sent in-process, {args.rounds} rounds (after {args.warmup_rounds} warm-up rounds)")
-    print(f"{'configuration':<32} {'CPU/session':>12} {'gain':>7}   (min-max)")
+    on = [statistics.median(t[k] for t in times["all on"]) for k in (0, 1)]
+    print(f"a session's page built and sent, and one slider change and its patch, in-process, {args.rounds} rounds "
+          f"(after {args.warmup_rounds} warm-up rounds)")
+    print(f"{'configuration':<32} {'CPU/session':>12} {'gain':>7} {'CPU/change':>11} {'gain':>7}")
     for label, values in times.items():
-        med = statistics.median(values)
-        gain = "" if label == "all on" else f"{100 * (med - on) / med:6.1f}%"
-        print(f"{label:<32} {1e3 * med:9.0f} ms {gain:>7}   ({1e3 * min(values):.0f}-{1e3 * max(values):.0f} ms)")
+        med = [statistics.median(t[k] for t in values) for k in (0, 1)]
+        gains = ["" if label == "all on" else f"{100 * (m - o) / m:6.1f}%" for m, o in zip(med, on)]
+        print(f"{label:<32} {1e3 * med[0]:9.0f} ms {gains[0]:>7} {1e3 * med[1]:8.1f} ms {gains[1]:>7}")
 
 
 #: Run in a child process for --ab: a checkout's served process prepared as `panel serve` prepares it, then

@@ -411,7 +411,7 @@ def test_a_speed_up_missing_a_private_name_is_skipped_with_a_warning_and_the_app
     from bokeh.core.serialization import Serializer
 
     from dashboard import speedups
-    from dashboard.speedups import bokeh_models, bokeh_wire, bokehjs, busy, checks, design, prototypes, warm, websocket
+    from dashboard.speedups import bokeh_models, bokeh_wire, bokehjs, busy, checks, prototypes, warm, websocket
 
     gone = "_renamed_upstream"
     for module, names in ((bokeh_models, "_WALKS"), (bokeh_wire, "_SERIALIZER_STATE"), (checks, "_SETTINGS"),
@@ -419,7 +419,6 @@ def test_a_speed_up_missing_a_private_name_is_skipped_with_a_warning_and_the_app
                           (websocket, "_TORNADO_FIELDS"), (warm, "_REGISTRIES")):
         monkeypatch.setattr(module, names, (*getattr(module, names), gone))
     monkeypatch.setattr(prototypes, "_BOOKKEEPING", prototypes._BOOKKEEPING | {gone})
-    monkeypatch.setattr(design, "_PANEL_METHOD", gone)
     upstream = (HasProps.__init__, Serializer.encode, panel_server.bundle_resources)
     with caplog.at_level("WARNING", logger="dashboard.speedups"), _served(tmp_path, monkeypatch, "1") as srv:
         client = _open(srv.url)

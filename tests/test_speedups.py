@@ -49,15 +49,14 @@ def test_every_speed_up_installs_on_the_locked_versions_and_uninstalls_to_the_fr
     from panel.io.state import state as pn_state
 
     from dashboard import reuse
-    from dashboard.design import OfflineFast
 
     def function(f):  # a bound method's function
         return getattr(f, "__func__", f)
 
     def upstream():
         return (HasProps.__init__, Serializer.encode, panel_server.bundle_resources, panel_document.dispatch_tornado,
-                WSHandler.send_message, function(pn_state._add_busy_event),
-                function(OfflineFast._get_modifiers), reuse._copier, bokeh_settings.perform_document_validation())
+                WSHandler.send_message, function(pn_state._add_busy_event), reuse._copier,
+                bokeh_settings.perform_document_validation())
 
     with speedups.only([]):
         own = upstream()
@@ -67,24 +66,3 @@ def test_every_speed_up_installs_on_the_locked_versions_and_uninstalls_to_the_fr
             changed = upstream()
             assert all(a is not b for a, b in zip(own[:-1], changed[:-1])) and changed[-1] is False
         assert upstream() == own
-
-
-def test_the_design_memo_gives_panels_own_modifiers(whole_page):
-    """For every Panel component of the whole page, the memoized modifiers are Panel's own, and a copy each time."""
-    import panel as pn
-
-    from dashboard.design import OfflineFast
-
-    with whole_page() as (_, app):
-        components = list(app.template().select(pn.viewable.Viewable)) + list(app.controls.__panel__().select(pn.viewable.Viewable))
-        kinds = {type(c): c for c in components}
-        theme = OfflineFast().theme
-        with speedups.only([]):
-            own = {kind: OfflineFast._get_modifiers(c, theme, True) for kind, c in kinds.items()}
-        with speedups.only(["design_memo"]):
-            memo = {kind: OfflineFast._get_modifiers(c, theme, True) for kind, c in kinds.items()}
-            again = {kind: OfflineFast._get_modifiers(c, theme, True) for kind, c in kinds.items()}
-    assert len(kinds) >= 10 and memo == own == again
-    for kind in kinds:
-        for a, b in zip(memo[kind], again[kind]):
-            assert all(a[key] is not b[key] for key in a if isinstance(a[key], list)), "a memoized list handed out twice"

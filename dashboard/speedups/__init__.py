@@ -78,8 +78,6 @@ SPEEDUPS: tuple[SpeedUp, ...] = (
             "a view's models built once per process and copied for each session"),
     SpeedUp("document_checks", "checks", BOKEH_39,
             "no per-session document validation and error diagnostics (the suite validates the whole page)"),
-    SpeedUp("design_memo", "design", PANEL_19,
-            "the design's per-component modifiers computed once per component type"),
     SpeedUp("bokehjs_repaints", "bokehjs", {**BOKEH_39, **PANEL_19},
             "four BokehJS repaint costs fixed by a page script (legends, style sheets, renderer places, CSS variables)"),
     SpeedUp("busy", "busy", PANEL_19,
