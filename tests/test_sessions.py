@@ -141,15 +141,17 @@ def _served(tmp_path, monkeypatch, speedups_value: str):
 
     app = tmp_path / "app_released.py"
     app.write_text(WRAPPER)
+    # Panel's process-wide list of busy spinners, as a new process has it: empty.  Without the speed-up busy, a
+    # change sets every listed spinner, and the pages other tests of this process rendered, or a stopped server
+    # (which destroys no session), left theirs there, tied to event loops that are closed now
     indicators = list(pn_state._indicators)
+    pn_state._indicators.clear()
     srv = _Server(app)
     try:
         yield srv
     finally:
         srv.stop()
         speedups.uninstall()
-        # a stopped server destroys no session: its pages' spinners (Panel's, without the speed-up) would stay
-        # in Panel's process-wide list, tied to the stopped server's closed event loop
         pn_state._indicators[:] = indicators
 
 
