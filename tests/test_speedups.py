@@ -66,3 +66,18 @@ def test_every_speed_up_installs_on_the_locked_versions_and_uninstalls_to_the_fr
             changed = upstream()
             assert all(a is not b for a, b in zip(own[:-1], changed[:-1])) and changed[-1] is False
         assert upstream() == own
+
+
+def test_document_checks_turn_off_what_this_bokeh_has(monkeypatch):
+    """Bokeh 3.9.0 has no error-diagnostics setting (3.9.1 added it): validation is still turned off, then back on."""
+    from bokeh.settings import settings as bokeh_settings
+
+    from dashboard.speedups import checks
+
+    monkeypatch.setattr(checks, "_OPTIONAL", ("_not_in_this_bokeh",))
+    with speedups.only([]):
+        with speedups.only(["document_checks"]) as outcome:
+            assert outcome == {"document_checks": "installed"}
+            assert bokeh_settings.perform_document_validation() is False
+            assert bokeh_settings.perform_error_diagnostics() is True  # not among those this Bokeh would have
+        assert bokeh_settings.perform_document_validation() is True
