@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from bench_serve import APP, PanelServer, Session, one_by_one, open_close, reference_ms  # noqa: E402
 
 from dashboard.speedups import ENV, SPEEDUPS  # noqa: E402
+from session_cost import PROTOCOL, build_and_send  # noqa: E402
 
 
 async def slider_changes(server: PanelServer, n: int) -> tuple[float, list[float]]:
@@ -125,22 +126,15 @@ IN_PROCESS = ("bokeh_models", "bokeh_wire", "prototypes", "document_checks")
 def in_process(args) -> None:
     """A new session's page built and sent, and a slider change, in this process, each configuration in turn.
 
-    What the server does for a session but the websocket: the app's page built into a new document (Panel
-    registering its callbacks, as with Bokeh's error diagnostics), Bokeh's validation (when its setting is on),
-    the page's resource bundle (``panel.io.server.bundle_resources``, as Panel's page rendering looks it up), and
-    the document serialized into the PULL-DOC reply; then one slider change (a new solve and every view's update,
-    without the session's busy indicator, which only a served session has) and its PATCH-DOC.  Configurations alternate within each round, in a shuffled
-    order, so that drift falls on all alike; process CPU time (``time.process_time``).
+    The page as :func:`session_cost.build_and_send` builds and sends it; then one slider change (a new solve and
+    every view's update, without the busy indicator, which only a served session has) and its PATCH-DOC.
+    Configurations alternate within each round, in a shuffled order, so that drift falls on all alike; process
+    CPU time (``time.process_time``).
     """
     import itertools
     import random
 
     import panel as pn
-    import panel.io.server as panel_server
-    from bokeh.document import Document
-    from bokeh.protocol import Protocol
-    from bokeh.resources import Resources
-    from bokeh.settings import settings as bokeh_settings
     from panel.io.state import set_curdoc
 
     from dashboard import speedups
@@ -150,28 +144,17 @@ def in_process(args) -> None:
     pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width", apply_signatures=False)
     everything = {s.name for s in SPEEDUPS}
     configs = {"all on": everything, **{f"without {name}": everything - {name} for name in IN_PROCESS}, "all off": set()}
-    protocol, resources = Protocol(), Resources(mode="server", root_url="/")
 
     def session() -> tuple[float, float]:
         """One session's page built and sent, then one k_Ls slider change and its patch: CPU seconds of each."""
-        doc = Document()
-        t0 = time.process_time()
+        built, doc, page = build_and_send(create_app)
         with set_curdoc(doc):
-            page = create_app()
-            with doc.models.freeze():
-                page.server_doc(doc)
-            if bokeh_settings.perform_document_validation():
-                doc.validate()
-            panel_server.bundle_resources(doc.roots, resources)
-            reply = protocol.create("PULL-DOC-REPLY", "request", doc)
-            _ = reply.header_json, reply.metadata_json, reply.content_json
-            built = time.process_time() - t0
             events = []
             doc.callbacks.on_change(events.append)
             slider = next(m for m in doc.models if getattr(m, "title", None) == "k_Ls [N/m]")
             t0 = time.process_time()
             slider.value = slider.value + next(new_values)  # never set before: a new solve, not a shared one
-            patch = protocol.create("PATCH-DOC", events)
+            patch = PROTOCOL.create("PATCH-DOC", events)
             _ = patch.header_json, patch.metadata_json, patch.content_json
             changed = time.process_time() - t0
         forget(doc, page)
@@ -199,36 +182,21 @@ def in_process(args) -> None:
 
 
 #: Run in a child process for --ab: a checkout's served process prepared as `panel serve` prepares it, then
-#: sessions' pages built and sent in-process (as --in-process); prints each session's CPU seconds as JSON.
+#: sessions' pages built and sent (session_cost.build_and_send); prints each session's CPU seconds as JSON.
 _AB_CHILD = """
-import json, sys, time
-sys.path.insert(0, sys.argv[1])
+import json, sys
+sys.path[:0] = [sys.argv[1], sys.argv[3]]  # the checkout measured, then this benchmark's folder
 import panel as pn
-import panel.io.server as panel_server
-from bokeh.document import Document
-from bokeh.protocol import Protocol
-from bokeh.resources import Resources
-from bokeh.settings import settings as bokeh_settings
-from panel.io.state import set_curdoc
 import dashboard.app as app
 from dashboard.kit import forget
+from session_cost import build_and_send
 assert app.__file__.startswith(sys.argv[1]), app.__file__
 pn.extension("tabulator", "mathjax", notifications=True, sizing_mode="stretch_width", apply_signatures=False)
 app.prepare_process(warm=app.warm_process)
-protocol, resources, spent = Protocol(), Resources(mode="server", root_url="/"), []
+spent = []
 for _ in range(int(sys.argv[2])):
-    doc = Document()
-    t0 = time.process_time()
-    with set_curdoc(doc):
-        page = app.create_app()
-        with doc.models.freeze():
-            page.server_doc(doc)
-        if bokeh_settings.perform_document_validation():
-            doc.validate()
-        panel_server.bundle_resources(doc.roots, resources)
-        reply = protocol.create("PULL-DOC-REPLY", "request", doc)
-        _ = reply.header_json, reply.metadata_json, reply.content_json
-    spent.append(time.process_time() - t0)
+    seconds, doc, page = build_and_send(app.create_app)
+    spent.append(seconds)
     forget(doc, page)
 print(json.dumps(spent))
 """
@@ -243,7 +211,8 @@ def ab(args) -> None:
     costs: dict[str, list[float]] = {name: [] for name in roots}
     for r in range(args.rounds):
         for name in (roots if r % 2 == 0 else list(roots)[::-1]):
-            out = subprocess.run([sys.executable, "-c", _AB_CHILD, roots[name], str(args.sessions)], capture_output=True,
+            out = subprocess.run([sys.executable, "-c", _AB_CHILD, roots[name], str(args.sessions),
+                                  str(Path(__file__).resolve().parent)], capture_output=True,
                                  text=True, check=True, cwd="/", env={**os.environ, ENV: "1"})
             spent = json.loads(out.stdout.strip().splitlines()[-1])[2:]  # the first two warm this process's caches
             costs[name].extend(spent)

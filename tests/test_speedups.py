@@ -79,5 +79,6 @@ def test_document_checks_turn_off_what_this_bokeh_has(monkeypatch):
         with speedups.only(["document_checks"]) as outcome:
             assert outcome == {"document_checks": "installed"}
             assert bokeh_settings.perform_document_validation() is False
-            assert bokeh_settings.perform_error_diagnostics() is True  # not among those this Bokeh would have
+            if hasattr(bokeh_settings, "perform_error_diagnostics"):  # Bokeh 3.9.1 on: not among those turned off here
+                assert bokeh_settings.perform_error_diagnostics() is True
         assert bokeh_settings.perform_document_validation() is True
