@@ -1,4 +1,4 @@
-"""Linear vs nonlinear, 8dof vs 9dof: the tables of the README's "Nonlinear: what changes".
+"""Linear vs nonlinear, 8dof vs 9dof: the tables of docs/nonlinear.md.
 
 Run: ``python examples/nonlinear_tables.py``  (prints Markdown tables).
 

@@ -5,7 +5,7 @@ value is rejected with the same wording everywhere: the argument's name, the
 allowed range with its unit, and the value given, e.g.
 ``speed must be in (0, 100] m/s; got -3``.
 
-Units follow one rule (README, "Conventions"): arguments in SI units (m, s,
+Units follow one rule (docs/model.md, "Conventions"): arguments in SI units (m, s,
 m/s, N, rad) carry no suffix; a name carries its unit only where the unit is
 not implied, ``f_hz`` (Hz, not rad/s) and ``exposure_hours``.
 """

@@ -6,7 +6,7 @@ the quadrature of :func:`model.random_road_response`), the modal metrics from
 one batched eigen-decomposition.  Every metric is described in :data:`METRICS`
 (unit, which way is better, what it means and where its formula holds).
 
-Conventions (README, "Design studies"):
+Conventions (docs/studies.md):
 
 * Seat: a_w and a_wf are the Wk- and Wf-weighted r.m.s. of a_z_s (ISO 2631-1);
   VDV = a_w·(3T)^¼ and MSDV = a_wf·√T for a Gaussian stationary ride of

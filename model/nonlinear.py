@@ -1,5 +1,5 @@
 """Time response with the nonlinear elements: leaf-spring and pivot friction,
-bump stops and tire lift-off (the physics: README, "Nonlinear: what changes").
+bump stops and tire lift-off (the physics: docs/nonlinear.md).
 
 The linear matrices stay the linear part.  Each nonlinear element of the
 variant's element list acts on a kinematic row R and adds Q = −Rᵀ·F, so the

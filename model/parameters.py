@@ -2,8 +2,8 @@
 Tatra T810 defaults, turned into a ``param.Parameterized`` class.
 
 The table is the single source of truth: the model validates against it, the
-dashboard generates its sliders and tooltips from it, and the README's
-parameter table is printed from it (:func:`readme_table`).
+dashboard generates its sliders and tooltips from it, and the parameter table
+of docs/model.md is printed from it (:func:`readme_table`).
 
 Each parameter also has a *plausible* range (:data:`PLAUSIBLE`): what a real
 T810-class truck, loaded, could have.  It is what a design study samples,
@@ -135,7 +135,7 @@ _TABLE: tuple[ParameterSpec, ...] = (
     _P("s_cm1", -0.6, "m", "-", "front cabin mount behind the front axle", "Geometry", (-5, 15), softbounds=(-1.5, 1.5)),
     _P("s_cm2", 0.9, "m", "-", "rear cabin mount behind the front axle", "Geometry", (-5, 15), softbounds=(-1.0, 2.0)),
     _P("s_seat", 0.3, "m", "-", "driver seat behind the front axle", "Geometry", (-5, 15), softbounds=(-1.5, 1.5)),
-    # nonlinear elements (simulate_nonlinear only; README, "Nonlinear: what changes")
+    # nonlinear elements (simulate_nonlinear only; docs/nonlinear.md)
     _P("F_f", 2000.0, "N", "-", "leaf-spring friction, half the hysteresis band, at each rear spring (Fancher et al. 1980)", "Nonlinear", (0, 1e5), softbounds=(0, 8000)),
     _P("beta_f", 0.003, "m", "-", "leaf-spring friction transition deflection (Fancher's beta)", "Nonlinear", (0, 0.1), **_POS, softbounds=(0.0005, 0.02)),
     _P("T_piv", 200.0, "N·m", "-", "beam pivot Coulomb friction torque (about 0.1 on a 45 mm trunnion under 45 kN)", "Nonlinear", (0, 1e5), softbounds=(0, 2000)),
@@ -208,7 +208,7 @@ PLAUSIBLE: dict[str, tuple[float, float, str]] = {
 
 if set(PLAUSIBLE) != {spec.name for spec in _TABLE}:
     raise ValueError(f"PLAUSIBLE and the parameter table differ in {sorted(set(PLAUSIBLE) ^ {spec.name for spec in _TABLE})}")
-#: Every parameter of the model (README, "Parameters"), in the groups an engineer thinks in.
+#: Every parameter of the model (docs/model.md, "Parameters"), in the groups an engineer thinks in.
 PARAMETER_SPECS: tuple[ParameterSpec, ...] = tuple(
     replace(spec, plausible=PLAUSIBLE[spec.name][:2], plausible_why=PLAUSIBLE[spec.name][2]) for spec in _TABLE
 )
@@ -249,7 +249,7 @@ def plausible_ranges(names: Iterable[str] | None = None) -> dict[str, tuple[floa
 
 
 def readme_table() -> str:
-    """The README's parameter table (Markdown), one row per spec: the README is checked against it."""
+    """The parameter table of docs/model.md (Markdown), one row per spec: the page is checked against it."""
     lines = ["| name | value | unit | paper | meaning | allowed | plausible | why plausible |", "|---|---|---|---|---|---|---|---|"]
     for spec in PARAMETER_SPECS:
         cells = (f"`{spec.name}`", f"{spec.default:g}", spec.unit, spec.symbol, spec.doc, spec.range_text(),

@@ -1,7 +1,7 @@
 """Physics tests of the assembled matrices, the statics and the modes.
 
 Every expected value is computed here, independently of the model code:
-hand-written energies of the README's conventions, closed-form quarter-car results, a rigid
+hand-written energies of the conventions (docs/model.md), closed-form quarter-car results, a rigid
 beam on series springs solved by hand, and eigenvalues of the state matrix
 recomputed with numpy.
 """
@@ -45,7 +45,7 @@ ODD = dict(
 
 
 # ---------------------------------------------------------------------------
-# hand-written energies (README, "Conventions"), one function per variant
+# hand-written energies (docs/model.md, "Conventions"), one function per variant
 # ---------------------------------------------------------------------------
 def _hand_energies(p: dict, variant: str):
     """Return functions T(q̇), V(q), D(q̇) with the road at rest (u = 0), and the gravity potential."""
@@ -173,7 +173,7 @@ def test_stiffness_singular_only_for_paper_tandem(variant):
 
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_matrices_match_hand_written_energies(variant):
-    """M, K, C equal the Hessians of the kinetic, potential and dissipation energies written from the README's conventions."""
+    """M, K, C equal the Hessians of the kinetic, potential and dissipation energies written from the conventions of docs/model.md."""
     p = TruckParameters(**ODD)
     m = build_model(p, variant)
     names, T, V, D, Vg = _hand_energies(p.values(), variant)
@@ -428,7 +428,7 @@ def test_8dof_wheel_hop_with_pinned_chassis():
 
 
 def test_8dof_default_frequencies_in_documented_band():
-    """8dof default modes: eight oscillatory modes between about 1.3 and 8.4 Hz (README, "Parameters")."""
+    """8dof default modes: eight oscillatory modes between about 1.3 and 8.4 Hz (docs/model.md, "Parameters")."""
     md = build_model(TruckParameters(), "8dof").modes()
     f = md.frequency_hz
     print("8dof modes [Hz]:", np.round(f, 3))

@@ -1,4 +1,4 @@
-"""Plausible parameter ranges: the rules every range obeys, every corner design builds, the README holds them.
+"""Plausible parameter ranges: the rules every range obeys, every corner design builds, docs/model.md holds them.
 
 The rules are checked against each spec's own ``bounds``, ``lower_open`` and
 ``default`` (the allowed table), never against the ranges' own numbers.
@@ -17,7 +17,7 @@ import scipy.linalg
 from model import PARAMETER_SPECS, TruckParameters, build_model
 from model.parameters import PLAUSIBLE, ParameterSpec, check_values, plausible_ranges, readme_table
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+PARAMETER_PAGE = Path(__file__).resolve().parents[1] / "docs" / "model.md"
 DEFAULTS = {spec.name: spec.default for spec in PARAMETER_SPECS}
 LOWS = {spec.name: spec.plausible[0] for spec in PARAMETER_SPECS}
 HIGHS = {spec.name: spec.plausible[1] for spec in PARAMETER_SPECS}
@@ -103,22 +103,22 @@ def test_plausible_ranges_returns_the_specs_ranges():
         plausible_ranges(["k_nope"])
 
 
-def _readme_rows() -> list[list[str]]:
-    """The cells of the README's parameter table (the section "Parameters: the Tatra T810 ...")."""
-    text = README.read_text(encoding="utf-8")
+def _page_rows() -> list[list[str]]:
+    """The cells of the parameter table of docs/model.md (the section "Parameters: the Tatra T810 ...")."""
+    text = PARAMETER_PAGE.read_text(encoding="utf-8")
     section = text.split("## Parameters: the Tatra T810, one side, loaded (estimates)", 1)[1].split("\n## ", 1)[0]
     lines = [line for line in section.splitlines() if line.startswith("|")]
     return [[cell.strip() for cell in line.strip().strip("|").split(" | ")] for line in lines]
 
 
-def test_readme_holds_the_generated_table():
-    text = README.read_text(encoding="utf-8")
-    assert readme_table() in text, "README parameter table is stale: paste model.parameters.readme_table()"
+def test_the_parameter_page_holds_the_generated_table():
+    text = PARAMETER_PAGE.read_text(encoding="utf-8")
+    assert readme_table() in text, "docs/model.md parameter table is stale: paste model.parameters.readme_table()"
 
 
-def test_readme_plausible_column_matches_the_specs():
+def test_the_parameter_pages_plausible_column_matches_the_specs():
     """Read independently of readme_table: each row's plausible cell is the spec's range in the interval format."""
-    rows = _readme_rows()
+    rows = _page_rows()
     header = rows[0]
     assert header == ["name", "value", "unit", "paper", "meaning", "allowed", "plausible", "why plausible"]
     body = rows[2:]
