@@ -61,6 +61,12 @@ def _samples() -> dict[str, pn.viewable.Viewable]:
     }
 
 
+#: Panel's process-wide registries (private) that a page's document is dropped from by :func:`forget`, by document.
+BY_DOCUMENT = ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets")
+#: Every registry :func:`forget` reads (looked up with a default: one that moved is left alone).
+REGISTRIES = ("_indicators", "_views", "_fake_roots", *BY_DOCUMENT)
+
+
 def forget(doc, page) -> None:
     """Drop what Panel's process-wide state registered for a scratch page (a session's is dropped on close)."""
     indicators = getattr(pn_state, "_indicators", [])
@@ -73,7 +79,7 @@ def forget(doc, page) -> None:
         fake_roots = getattr(pn_state, "_fake_roots", [])
         if ref in fake_roots:
             fake_roots.remove(ref)
-    for name in ("_locations", "_templates", "_notifications", "_periodic", "_stylesheets"):
+    for name in BY_DOCUMENT:
         getattr(pn_state, name, {}).pop(doc, None)
     # outside a served session a page renders Panel's one process-wide notification area, which keeps the page's document
     area = getattr(pn_state, "_notification", None)

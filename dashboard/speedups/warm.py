@@ -12,10 +12,12 @@ from __future__ import annotations
 
 from panel.io.state import state as pn_state
 
+from ..kit import REGISTRIES
+
 __all__ = ["install", "uninstall"]
 
-#: Panel's registries a scratch page is dropped from (dashboard.kit.forget).
-_REGISTRIES = ("_indicators", "_views", "_fake_roots", "_locations", "_templates", "_notifications", "_periodic")
+#: Panel's registries a scratch page is dropped from (dashboard.kit.forget): all must be there.
+_REGISTRIES = REGISTRIES
 
 
 def install(name: str = "warm") -> None:
