@@ -18,7 +18,7 @@ import tempfile
 from pathlib import Path
 from typing import Sequence
 
-from model.cli import main as model_main
+from model import cli as model_cli
 
 from . import exports, speedups
 
@@ -55,7 +55,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``tandem-ride``; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] != "serve":
-        return model_main(argv)
+        return model_cli.main(argv)
     command, args = serve_command(argv[1:])
     args.exports.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, exports.ENV: str(args.exports)}

@@ -3,7 +3,7 @@
 Each truck parameter gets a slider with its unit, the paper's symbol and a
 tooltip; its soft range is the slider's, its hard range the typed-in limit.
 The sidebar is made of bare Bokeh models in Panel's look (:mod:`dashboard.kit`):
-a third of a new session's server CPU went into Panel's objects for them.
+Panel's objects for them would cost a third of a new session's server CPU.
 
 Its models are the same in every new session, so they are built once per process
 (:func:`sidebar_models`, a prototype) and copied for each; what each model is bound
@@ -23,10 +23,10 @@ from bokeh.events import ButtonClick
 from bokeh.models import Column
 
 from model import GROUPS, PARAMETER_SPECS, PRESETS
-from model.parameters import shared_parameters
 
 from .kit import Kit, markdown_html
 from .reuse import prototype
+from .shared_solves import shared_parameters
 from .lifecycle import when_closed
 from .state import COMPARISONS, SessionState, create_state
 

@@ -1,8 +1,8 @@
 """Large downloads over plain HTTP instead of the session's websocket.
 
 A ``FileDownload`` sends its file through the websocket as base64: 120,001 rows
-of traces are about 40 MB of CSV, 53 MB encoded, and took 2.7 s of the 3.5 s
-an export cost.  When the server also serves a directory,
+of traces are about 40 MB of CSV, 53 MB encoded, and most of an export's time
+goes into sending that.  When the server also serves a directory,
 
     TANDEM_RIDE_EXPORTS=/tmp/tandem-ride-exports panel serve dashboard/app.py \\
         --static-dirs exports=/tmp/tandem-ride-exports

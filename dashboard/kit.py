@@ -3,7 +3,7 @@
 A Panel widget is a ``param.Parameterized`` with its own watchers, design
 modifiers and layout bookkeeping on top of the Bokeh model the browser sees:
 ~2 ms of server CPU each, ~5 ms for a slider with its (i) tooltip beside it.
-The sidebar's ~110 Panel objects were a third of a new session's CPU.  Here the
+The sidebar's ~110 Panel objects would be a third of a new session's CPU.  Here the
 same Bokeh models (``Slider``, Panel's ``CustomSelect``, ``RadioButtonGroup``,
 ``Button``, ``Card``, ``HTML``, ``TooltipIcon``) are made directly, with the
 properties Panel's design gives them, so the page looks and behaves the same

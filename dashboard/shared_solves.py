@@ -1,22 +1,62 @@
-"""Solves shared between sessions by value: 30 students opening the page solve its default settings once.
+"""Designs and solves shared between sessions by value: 30 students opening the page solve its default settings once.
 
 A session's solve is a pure function of its settings (:data:`SOLVE_INPUTS`); a
 :class:`~dashboard.state.Result` is never changed once made, but for its caches
 of numbers derived on demand (``Result.extras``, a simulation's formed outputs),
 which are the same for every session that asks.  So a solve of the same inputs
-is looked up instead of repeated (~10 ms of a new session's ~0.3 s of server
-CPU), from the last few solves of the process.  A session with an uploaded road
+is looked up instead of repeated (a solve is ~10–30 ms of server CPU), from
+the last few solves of the process.  A session with an uploaded road
 file solves on its own (the file is its own object).
 """
 
 from __future__ import annotations
 
+import functools
 import threading
 import time
 from collections import OrderedDict
 from typing import Callable, Hashable
 
-__all__ = ["SOLVE_INPUTS", "SharedSolves", "shared_solves", "solve_key"]
+from model import ReadOnlyTruckParameters, TruckModel, TruckParameters, build_model
+
+__all__ = ["SOLVE_INPUTS", "SharedSolves", "shared_solves", "solve_key", "shared_parameters", "shared_model"]
+
+
+def shared_parameters(values: dict[str, float]) -> TruckParameters:
+    """``TruckParameters(**values)``, validated and built once per distinct set of values, and shared.
+
+    Building one validates every value (~4 ms); a server re-solving at each slider move asks for
+    the same few sets again and again.  The shared instance is a
+    :class:`~model.ReadOnlyTruckParameters`.  Invalid values raise ``ValueError`` as the
+    constructor does, every time.
+    """
+    try:
+        key = tuple(sorted(values.items()))
+        hash(key)
+    except TypeError:  # a value that is not a number: the constructor says which
+        return TruckParameters(**values)
+    return _shared_parameters(key)
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_parameters(items: tuple) -> TruckParameters:
+    return ReadOnlyTruckParameters(**dict(items))
+
+
+def shared_model(parameters: TruckParameters, variant: str = "9dof") -> TruckModel:
+    """:func:`model.build_model`, built once per distinct design and shared by every session asking for it.
+
+    A TruckModel is not changed after it is built (its caches fill with values
+    that depend on it alone), so the sessions that show the same design, or a
+    slider move that changes only the road, share one model with its
+    eigen-decomposition and discretizations.  Keeps the 64 designs used last.
+    """
+    return _shared_model(variant, tuple(sorted(parameters.values().items())))
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_model(variant: str, values: tuple) -> TruckModel:
+    return build_model(_shared_parameters(values), variant)  # the key is already sorted and hashable
 
 #: The state's settings a solve reads (``SessionState.recompute`` depends on the same, and ``quantity``
 #: chooses the traces it forms in advance).

@@ -20,31 +20,13 @@ import numpy as np
 import param
 
 from model import (
-    PARAMETER_SPECS,
-    PRESETS,
-    VARIANT_NAMES,
-    Bump,
-    DistanceRoad,
-    RandomRoad,
-    TruckParameters,
-    axle_positions,
-    load_road_csv,
-    random_road_response,
-    simulate,
-    simulate_nonlinear,
-    speed_sweep,
-    time_grid,
+    LINEARIZATION_METHODS, MIN_SAMPLE_RATE_HZ, PARAMETER_SPECS, PRESETS, VARIANT_NAMES, Bump, DistanceRoad,
+    RandomRoad, StaticLoads, TruckParameters, apply_weighting, axle_positions, equivalent_linearization,
+    light_modes, load_road_csv, random_road_response, ride_comfort, simulate,
+    simulate_nonlinear, speed_sweep, static_axle_loads, time_domain_sweep, time_grid, tire_load_report,
 )
-from model.linearization import METHODS, equivalent_linearization
-from model.modal import light_modes
-from model.parameters import shared_parameters
-from model.system import shared_model
-from model.time_sweep import time_domain_sweep
-from model.comfort import ride_comfort
-from model.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
-from model.loads import StaticLoads, static_axle_loads, tire_load_report
 
-from .shared_solves import shared_solves, solve_key
+from .shared_solves import shared_model, shared_parameters, shared_solves, solve_key
 
 __all__ = ["SessionState", "VariantResult", "Result", "create_state", "QUANTITY_PREFIX", "DEFAULT_VALUES",
            "FREQUENCIES_HZ", "FREQUENCY_OUTPUTS", "SWEEP_SPEEDS", "RANDOM_ROAD_LENGTH", "MODEL_KINDS", "COMPARISONS",
@@ -192,7 +174,7 @@ class SessionState(param.Parameterized):
     exposure_hours = param.Number(8.0, bounds=(0.1, 24.0), doc="daily exposure for A(8) and the dose extrapolation [h]")
     route_length_km = param.Number(10.0, bounds=(0.1, 1000.0), doc="route length of the random-road sweep: travel time = length / speed sets VDV and MSDV [km]")
     time_sweep_on = param.Boolean(False, doc="show the time-domain nonlinear speed sweep (run on request: it takes seconds)")
-    linearization_method = param.Selector(default="statistical", objects=list(METHODS), doc="equivalent linearization of the friction elements")
+    linearization_method = param.Selector(default="statistical", objects=list(LINEARIZATION_METHODS), doc="equivalent linearization of the friction elements")
 
     error = param.String(default="", doc="message of the last rejected input ('' when all is valid)")
     result = param.Parameter(default=None, doc="last valid Result")

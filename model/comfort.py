@@ -53,6 +53,7 @@ class ComfortBand:
     upper: float
 
 
+#: The comfort classes of ISO 2631-1 Annex C by a_w, in order; :func:`comfort_class` picks one.
 COMFORT_BANDS: tuple[ComfortBand, ...] = (
     ComfortBand("not uncomfortable", 0.0, 0.315, 0.0, 0.315),
     ComfortBand("a little uncomfortable", 0.315, 0.63, 0.315, 0.63),
@@ -62,11 +63,14 @@ COMFORT_BANDS: tuple[ComfortBand, ...] = (
     ComfortBand("extremely uncomfortable", 2.0, math.inf, 2.5, math.inf),
 )
 
-#: EU Directive 2002/44/EC whole-body daily exposure values.
-EU_A8_ACTION = 0.5      # m/s^2
-EU_A8_LIMIT = 1.15      # m/s^2
-EU_VDV_ACTION = 9.1     # m/s^1.75
-EU_VDV_LIMIT = 21.0     # m/s^1.75
+#: EU Directive 2002/44/EC whole-body daily exposure action value, A(8) [m/s²].
+EU_A8_ACTION = 0.5
+#: EU Directive 2002/44/EC whole-body daily exposure limit value, A(8) [m/s²].
+EU_A8_LIMIT = 1.15
+#: EU Directive 2002/44/EC whole-body exposure action value, VDV [m/s^1.75].
+EU_VDV_ACTION = 9.1
+#: EU Directive 2002/44/EC whole-body exposure limit value, VDV [m/s^1.75].
+EU_VDV_LIMIT = 21.0
 #: ISO 2631-1 Annex D: percent of a mixed adult population who may vomit per m/s^1.5.
 MSI_K_M = 1.0 / 3.0
 #: ISO 2631-1 6.2.1: above this crest factor the basic (r.m.s.) method may
@@ -123,7 +127,7 @@ class RideComfort:
     a_w : float
         Wk-weighted r.m.s. acceleration (m/s^2).
     peak : float
-        Peak |a_w(t)| (m/s^2).
+        Peak ``|a_w(t)|`` (m/s^2).
     crest_factor : float
         peak / a_w (0 for a silent record).
     basic_method_sufficient : bool

@@ -111,6 +111,7 @@ class BeamEnd:
         return out
 
 
+#: Where an element's end is: the ground, a DOF, a point of a body or a beam end.
 Kinematic = Union[Ground, Dof, BodyPoint, BeamEnd]
 
 
@@ -192,4 +193,5 @@ class BumpStop:
     gap_r: str = "gap_r"
 
 
+#: One entry of a variant's element list: what the assembler turns into rows of M, C and K.
 Element = Union[Mass, SpringDamper, Tire, Friction, BumpStop]

@@ -33,9 +33,11 @@ from .solver import simulate
 from .system import TruckModel, build_model
 from .variants import VARIANTS
 
-__all__ = ["EquivalentLinearization", "equivalent_linearization", "friction_dampers", "walk_mode", "METHODS"]
+__all__ = ["EquivalentLinearization", "equivalent_linearization", "friction_dampers", "walk_mode", "LINEARIZATION_METHODS"]
 
-METHODS = ("statistical", "harmonic", "energy")
+#: How :func:`equivalent_linearization` replaces a friction element by a damper: Gaussian closure of the
+#: random response (``statistical``), the first harmonic (``harmonic``) or equal dissipated energy (``energy``).
+LINEARIZATION_METHODS = ("statistical", "harmonic", "energy")
 
 
 def friction_dampers(variant: str) -> dict[str, str]:
@@ -131,7 +133,7 @@ def equivalent_linearization(result: NonlinearResult, method: str = "statistical
     ValueError
         For an unknown method, or a run without friction.
     """
-    method = _checks.choice(method, "method", METHODS)
+    method = _checks.choice(method, "method", LINEARIZATION_METHODS)
     if not isinstance(result, NonlinearResult):
         raise ValueError("equivalent_linearization needs a NonlinearResult (from simulate_nonlinear)")
     frictions = [(j, e) for j, e in enumerate(result.elements) if e.kind == "friction"]

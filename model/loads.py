@@ -123,7 +123,7 @@ class TireLoadReport:
     imbalance_rms : float
         r.m.s. of the total-load difference ((S_2 + F_2) − (S_3 + F_3))(t) / S̄.
     imbalance_peak : float
-        max |(S_2 + F_2) − (S_3 + F_3)| / S̄ over the record.
+        max ``|(S_2 + F_2) − (S_3 + F_3)|`` / S̄ over the record.
     liftoff_fraction : ndarray
         Fraction of the record duration t[-1] − t[0] during which the total
         load is <= 0 (crossings by linear interpolation between samples).

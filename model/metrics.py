@@ -99,6 +99,7 @@ class Metric:
 
 
 _M = Metric
+#: Every design metric a study can evaluate, by name: its unit, label, group and sense (smaller or larger is better, or descriptive).
 METRICS: dict[str, Metric] = {m.name: m for m in (
     _M("a_w", "m/s²", "seat a_w (Wk r.m.s.)", "min", "ride"),
     _M("vdv", "m/s^1.75", "seat VDV over the duration", "min", "ride"),

@@ -12,7 +12,6 @@ and is much narrower than the ``bounds`` the model accepts.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, replace
 from typing import Any, Iterable
 
@@ -27,7 +26,7 @@ __all__ = [
     "GROUPS",
     "PRESETS",
     "TruckParameters",
-    "shared_parameters",
+    "ReadOnlyTruckParameters",
     "NONLINEAR_PARAMETERS",
     "PLAUSIBLE",
     "plausible_ranges",
@@ -216,6 +215,7 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = tuple(
 #: Parameters only the nonlinear elements use (the linear matrices never read them).
 NONLINEAR_PARAMETERS: tuple[str, ...] = ("F_f", "beta_f", "T_piv", "th_piv", "gap_c", "gap_r", "k_bs")
 
+#: :data:`PARAMETER_SPECS` by parameter name.
 SPECS_BY_NAME: dict[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER_SPECS}
 
 #: Control groups in the order the dashboard shows them.
@@ -432,38 +432,20 @@ for _spec in PARAMETER_SPECS:
 del _spec
 
 
-def shared_parameters(values: dict[str, float]) -> TruckParameters:
-    """``TruckParameters(**values)``, validated and built once per distinct set of values, and shared.
+class ReadOnlyTruckParameters(TruckParameters):
+    """TruckParameters whose values are set once, by the constructor, and cannot change after.
 
-    Building one validates every value (~4 ms); a server re-solving at each slider move asks for
-    the same few sets again and again.  The shared instance is read-only: setting a value raises
-    ``TypeError`` (:meth:`TruckParameters.updated` gives a changed copy).  Invalid values raise
-    ``ValueError`` as the constructor does, every time.
-    """
-    try:
-        key = tuple(sorted(values.items()))
-        hash(key)
-    except TypeError:  # a value that is not a number: the constructor says which
-        return TruckParameters(**values)
-    return _shared_parameters(key)
-
-
-class _ReadOnlyTruckParameters(TruckParameters):
-    """TruckParameters whose values are set once, by the constructor: :func:`shared_parameters`' instances.
-
-    Constant at class level: marking an instance's parameters constant would copy all of
+    One instance can be shared safely (a server's sessions showing the same design
+    share one): setting a value raises ``TypeError``, and
+    :meth:`TruckParameters.updated` gives a changed copy.  The values are constant
+    at class level: marking an instance's parameters constant would copy all of
     them into the instance (~2 ms, three times a cold construction).
     """
 
 
 for _spec in PARAMETER_SPECS:
-    _ReadOnlyTruckParameters.param.add_parameter(_spec.name, _SpecNumber(_spec, constant=True))
+    ReadOnlyTruckParameters.param.add_parameter(_spec.name, _SpecNumber(_spec, constant=True))
 del _spec
-
-
-@functools.lru_cache(maxsize=64)
-def _shared_parameters(items: tuple) -> TruckParameters:
-    return _ReadOnlyTruckParameters(**dict(items))
 
 
 _DEFAULTS = {spec.name: spec.default for spec in PARAMETER_SPECS}

@@ -10,9 +10,9 @@ rigid pitch mode of ``9dof-paper``) uses the compiled full-matrix recursion.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
 
@@ -20,6 +20,9 @@ from . import _checks
 from ._blas import single_blas_thread
 from ._kernels import matrix_recursion, modal_recursion
 from .system import TruckModel
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["simulate", "SimulationResult", "check_road_input"]
 
@@ -102,6 +105,61 @@ class SimulationResult(Mapping):
 
     def __repr__(self) -> str:
         return f"SimulationResult({self.model.variant!r}, {self.t.size} samples, {len(self)} outputs)"
+
+    def to_dataframe(self, outputs: str | Sequence[str] | None = None) -> pd.DataFrame:
+        """The response as a tidy table: one row per time sample.
+
+        Parameters
+        ----------
+        outputs : str or sequence of str, optional
+            Output names, in the order wanted (``list(result)`` gives them all;
+            a name given twice appears once); default every output of the
+            result.  A :class:`~model.nonlinear.NonlinearResult` has its
+            nonlinear outputs too (``contact1..3`` as the 0/1 floats it gives,
+            ``F_bs1..3``, ``G_f2``, ``T_piv``, ``E_f``, ...).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``t`` (s), the outputs, then ``variant`` (the model's variant
+            name, the same on every row), so that the tables of several variants
+            ``pd.concat`` into one long table to plot or group ``by="variant"``.
+            The columns hold exactly ``result.t`` and ``result[name]``.
+            ``df.attrs["units"]`` maps every column to its unit (``result.units``;
+            "s" for ``t``, "" for ``variant``).  ``pd.concat`` keeps ``attrs``
+            only when every table has the same ones, i.e. the same outputs.
+
+        Raises
+        ------
+        ValueError
+            For an output the result does not have (the message names it and
+            lists the outputs there are).
+
+        Examples
+        --------
+        Two variants in one table, a column per output::
+
+            runs = [simulate(build_model(p, v), t, u) for v in ("8dof", "9dof")]
+            df = pd.concat([r.to_dataframe(["z_ch", "F_t2"]) for r in runs], ignore_index=True)
+            df.hvplot.line(x="t", y="z_ch", by="variant")   # after ``import hvplot.pandas``
+            df.attrs["units"]["F_t2"]                        # 'N'
+        """
+        import pandas as pd
+
+        known = list(self)
+        if outputs is None:
+            names = known
+        else:
+            names = list(dict.fromkeys([outputs] if isinstance(outputs, str) else outputs))
+            unknown = [n for n in names if n not in self]
+            if unknown:
+                raise ValueError(f"{self.model.variant} result has no output(s) {', '.join(map(repr, unknown))}; "
+                                 f"outputs: {', '.join(known)}")
+        self.prefetch(names)
+        frame = pd.DataFrame({"t": self.t, **{n: self[n] for n in names}})
+        frame["variant"] = self.model.variant
+        frame.attrs["units"] = {"t": "s", **{n: self.units[n] for n in names}, "variant": ""}
+        return frame
 
 
 @dataclass(frozen=True)

@@ -176,7 +176,7 @@ def random_road_response(
 ) -> StochasticResponse:
     """r.m.s. response to a random ISO 8608 road, from the frequency response.
 
-    σ² = ∫ |H_comb(f)|² Gd(f/v)/v df over the road's temporal band
+    σ² = ∫ ``|H_comb(f)|²`` Gd(f/v)/v df over the road's temporal band
     v·n_min .. v·n_max, with H_comb the single-profile response (axle delays
     s_i/v).  Default band: ISO 8608's 0.011..2.83 cycles/m, the band of
     :class:`model.road.RandomRoad`, so simulations of such roads converge to
@@ -185,7 +185,7 @@ def random_road_response(
     Integration grid: ``n_points`` log-spaced points over the band (2000
     points on the 2.4 decades of the ISO band: a spacing of 0.28 %, so a
     resonance with ζ = 0.05 spans 35 points across its half-power band and the
-    wheelbase ripple of |H_comb|², period v/s_3 Hz, ≥ 25 points per period at
+    wheelbase ripple of ``|H_comb|²``, period v/s_3 Hz, ≥ 25 points per period at
     the top of the band), plus a cluster f_d + γ·sinh(u) on each lightly damped
     pole (spacing 0.025 half-widths on the peak, 2.5 % of the distance on its
     flanks; the 9dof tramp mode has ζ ≈ 0.0007).  Checked against a 400,000

@@ -38,11 +38,12 @@ from .parameters import SPECS_BY_NAME, TruckParameters
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
 
 __all__ = [
-    "StudyParameter", "Study", "StudyResult", "METHODS", "DERIVED_PARAMETERS", "MAX_DESIGNS",
+    "StudyParameter", "Study", "StudyResult", "STUDY_METHODS", "DERIVED_PARAMETERS", "MAX_DESIGNS",
     "run_study", "evaluate_designs", "evaluate_chunk", "pareto_front", "load_study", "write_results", "package_version",
 ]
 
-METHODS = ("grid", "local", "sobol", "monte_carlo", "pareto")
+#: The methods of a :class:`Study`: a full grid, local elasticities, Sobol indices, a Monte Carlo and a Pareto front.
+STUDY_METHODS = ("grid", "local", "sobol", "monte_carlo", "pareto")
 #: A study evaluates at most this many designs per variant (a session's bound in the dashboard is lower).
 MAX_DESIGNS = 10_000_000
 #: Study parameters that are not table rows: (unit, plausible range, meaning).
@@ -105,14 +106,41 @@ class StudyParameter:
 
 @dataclass(frozen=True)
 class Study:
-    """What to evaluate: see the module docstring.
+    """What to evaluate: the designs, the variants, the road and the metrics.
 
-    ``samples`` is the number of random designs (monte_carlo, pareto) or the
-    Sobol base sample N (N·(D + 2) designs); ``rel_step`` the relative step of
-    the local central differences; ``base`` overrides the T810 defaults of the
-    parameters that do not vary; ``bump`` the bump metrics' bump (height,
-    ramp_length, plateau_length in m, speed in m/s; see
-    :data:`model.metrics.DEFAULT_BUMP`).
+    Parameters
+    ----------
+    parameters : sequence of StudyParameter (or mappings of its fields)
+        The parameters that vary, each with its range (default: its plausible range).
+    method : {"grid", "local", "sobol", "monte_carlo", "pareto"}
+        How the designs are made and analysed (see :data:`STUDY_METHODS` and the module docstring).
+    variants : sequence of str
+        The variants each design is evaluated in (default ``("8dof", "9dof")``; side A first).
+    metrics : sequence of str
+        Names from :data:`METRICS`.
+    road_class : str
+        ISO 8608 class letter, A..H, of the random road.
+    speed : float
+        Driving speed on the random road, m/s.
+    n_min, n_max : float
+        The road's band of spatial frequencies, cycles/m.
+    duration_h : float
+        Exposure for VDV and MSDV, hours.
+    limit_speeds : sequence of float, optional
+        Strictly increasing speeds (m/s) over which the metric ``v_max`` is found.
+    base : mapping, optional
+        Values of the parameters that do not vary (default: the T810 estimates).
+    bump : mapping, optional
+        The bump metrics' bump: ``height``, ``ramp_length``, ``plateau_length`` (m)
+        and ``speed`` (m/s); default :data:`model.metrics.DEFAULT_BUMP`.
+    samples : int
+        Random designs (monte_carlo, pareto), or the Sobol base sample N (N·(D + 2) designs).
+    seed : int
+        Seed of the random and Sobol designs.
+    rel_step : float
+        Relative step of the local central differences.
+
+    :meth:`check` raises ``ValueError`` naming a bad field and its allowed values.
     """
 
     parameters: tuple[StudyParameter, ...]
@@ -142,8 +170,8 @@ class Study:
 
     def check(self) -> "Study":
         """Raise ValueError for a study that cannot run; return the study with its ranges resolved."""
-        if self.method not in METHODS:
-            raise ValueError(f"method must be one of {', '.join(METHODS)}; got {self.method!r}")
+        if self.method not in STUDY_METHODS:
+            raise ValueError(f"method must be one of {', '.join(STUDY_METHODS)}; got {self.method!r}")
         if not self.parameters:
             raise ValueError("a study needs at least one parameter to vary")
         names = [p.name for p in self.parameters]
@@ -348,6 +376,47 @@ class StudyResult:
     results: pd.DataFrame
     summary: pd.DataFrame | None = None
     front: pd.DataFrame | None = None
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The study's designs as a tidy table with units: one row per design and variant.
+
+        Returns
+        -------
+        pandas.DataFrame
+            A copy of ``results`` (``design``, ``variant``, the study
+            parameters, the metrics, ``error``), rows by variant then design;
+            for a pareto study also ``on_front`` (bool: the row is on its
+            variant's front, ``front``).  ``df.attrs`` keep ``study``,
+            ``version`` and ``cancelled`` and add ``units``: every column's
+            unit, from the parameter table (``PARAMETER_SPECS``, or
+            ``DERIVED_PARAMETERS`` for ``l_Ls``) and :data:`~model.metrics.METRICS`
+            ("-" dimensionless; "" for ``design``, ``variant``, ``error`` and
+            ``on_front``).
+
+        Examples
+        --------
+        A map of a metric over two parameters, one panel per variant::
+
+            done = run_study(Study([StudyParameter("l_Ls", n=9), StudyParameter("c_piv", n=9)]))
+            df = done.to_dataframe()
+            df.hvplot.heatmap(x="l_Ls", y="c_piv", C="a_w", by="variant", subplots=True)  # import hvplot.pandas
+            df.attrs["units"]["c_piv"]                                                    # 'N·m·s/rad'
+        """
+        frame = self.results.copy()
+        if self.front is not None:
+            frame["on_front"] = frame.index.isin(self.front.index)
+        units = {}
+        for column in frame.columns:
+            if column in METRICS:
+                units[column] = METRICS[column].unit
+            elif column in DERIVED_PARAMETERS:
+                units[column] = DERIVED_PARAMETERS[column][0]
+            elif column in SPECS_BY_NAME:
+                units[column] = SPECS_BY_NAME[column].unit
+            else:  # design, variant, error, on_front
+                units[column] = ""
+        frame.attrs["units"] = units  # copy() gave the frame its own copy of the attrs
+        return frame
 
 
 def run_study(study: Study, *, client=None, scheduler: str | None = None, workers: int | None = None,

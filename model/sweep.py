@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import threading
 import time
-from dataclasses import dataclass, field
-from typing import Sequence
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
@@ -36,6 +36,9 @@ from .modal import LIGHT_SHARE
 from .road import DistanceRoad, RandomRoad, TimeRoad
 from .spectral import CORE_OUTPUTS, random_road_band, random_road_spectra
 from .stochastic import N_POINTS_RANGE, stationary_msdv, stationary_vdv
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "DEFAULT_COMFORT_THRESHOLD",
@@ -211,6 +214,61 @@ class VariantSweep:
         """``"a_w"``/``"dlc"`` → (n_speeds,) bool: light_share >= 0.10, the r.m.s. there hinges on a small damping."""
         return {key: share >= LIGHT_SHARE for key, share in self.light_share.items()}
 
+    def to_dataframe(self) -> pd.DataFrame:
+        """The per-speed metrics as a tidy table: one row per speed.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``variant``, ``speed`` (m/s), then every per-speed field in
+            field order: ``a_w``, ``a_wf``, ``vdv``, ``msdv``, ``comfort`` (the
+            ISO 2631-1 class), ``dlc1..3``, ``worst_dlc``,
+            ``imbalance_dynamic_rms``, ``min_total_load1..3``,
+            ``tires_on_ground``, ``comfort_ok``, ``tire_margin``,
+            ``record_duration`` (profile sweeps only) and ``light_share_a_w``,
+            ``light_share_dlc``.  A per-axle field (n_speeds, 3) becomes one
+            column per axle.  The scalar fields (``imbalance_static``,
+            ``static``, ``limit``) are not columns.  ``df.attrs["units"]`` maps
+            every column to its unit ("-" dimensionless, "" for text and
+            bool columns).
+
+        Examples
+        --------
+        ::
+
+            df = speed_sweep(p, ("9dof",), road="C")["9dof"].to_dataframe()
+            df.set_index("speed")["worst_dlc"]
+        """
+        import pandas as pd
+
+        # the per-speed fields and their units (a field not listed here is not per speed)
+        units = {
+            "a_w": "m/s²", "a_wf": "m/s²", "vdv": "m/s^1.75", "msdv": "m/s^1.5",
+            "comfort": "", "dlc": "-", "worst_dlc": "-", "imbalance_dynamic_rms": "-", "min_total_load": "N",
+            "tires_on_ground": "", "comfort_ok": "", "tire_margin": "-", "record_duration": "s", "light_share": "-",
+        }
+        n = self.speeds.size
+        columns: dict[str, object] = {"variant": [self.variant] * n, "speed": np.array(self.speeds, copy=True)}
+        column_units = {"variant": "", "speed": "m/s"}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name not in units or value is None:
+                continue  # a key column, a scalar field, or record_duration of a random-road sweep
+            if isinstance(value, dict):
+                parts = {f"{f.name}_{key}": np.array(v) for key, v in value.items()}
+            else:
+                array = np.array(value)  # a copy: the frame does not share the sweep's arrays
+                if array.ndim == 2:  # per axle
+                    parts = {f"{f.name}{i + 1}": array[:, i] for i in range(array.shape[1])}
+                else:
+                    parts = {f.name: array}
+            for name, column in parts.items():
+                columns[name] = column
+                column_units[name] = units[f.name]
+        frame = pd.DataFrame(columns)
+        frame.attrs["units"] = column_units
+        return frame
+
 
 @dataclass(frozen=True, eq=False)
 class SpeedSweep:
@@ -252,6 +310,34 @@ class SpeedSweep:
     @property
     def variants(self) -> tuple[str, ...]:
         return tuple(self.results)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The sweep as one tidy table: one row per (variant, speed).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The tables of :meth:`VariantSweep.to_dataframe` one under the other,
+            in variant order, speeds increasing within each: columns
+            ``variant``, ``speed`` (m/s), ``a_w``, ..., ``dlc1..3``, ...
+            ``df.attrs["units"]`` maps every column to its unit; ``attrs`` also
+            hold the sweep's ``kind`` ("random road" or "profile") and
+            ``comfort_threshold`` (m/s²).
+
+        Examples
+        --------
+        ::
+
+            df = speed_sweep(p, ("8dof", "9dof"), road="C").to_dataframe()
+            df.hvplot.line(x="speed", y="worst_dlc", by="variant")   # after ``import hvplot.pandas``
+        """
+        import pandas as pd
+
+        frames = [self.results[v].to_dataframe() for v in self.results]
+        frame = pd.concat(frames, ignore_index=True)
+        frame.attrs = {"units": dict(frames[0].attrs["units"]), "kind": self.kind,
+                       "comfort_threshold": float(self.comfort_threshold)}
+        return frame
 
 
 def _variant_result(variant, speeds, a_w, a_wf, vdv, msdv, dlc, imb_dyn, min_total, static, threshold, record=None,
@@ -409,7 +495,7 @@ def speed_sweep(
     of the periodic FFT record, which is padded 20 s beyond the longest
     record.  The ISO weightings are applied in the frequency domain:
     ``weighting_phase="zero"`` (default without ``record_time``) multiplies
-    by |W(f)|, a zero-phase, non-causal filter; ``"causal"`` (default with
+    by ``|W(f)|``, a zero-phase, non-causal filter; ``"causal"`` (default with
     ``record_time``) by the complex analog W(j2πf), as an instrument would.
     The weighted energy, and so a_w and MSDV, is the same for both
     (Parseval); VDV (fourth power) depends on the phase.  VDV and
@@ -489,7 +575,7 @@ def speed_sweep(
         (see :func:`model.modal.check_random_road_damping`).
     """
     from .parameters import TruckParameters
-    from .system import shared_model
+    from .system import build_model
 
     start = time.perf_counter()
     parameters = TruckParameters() if parameters is None else parameters
@@ -500,7 +586,7 @@ def speed_sweep(
         raise ValueError("variants must name at least one variant")
     v = _checks.speeds(np.linspace(2.0, 30.0, 50) if speeds is None else speeds)
     threshold = _checks.positive(comfort_threshold, "comfort_threshold", "m/s²", 100.0)
-    models = {name: shared_model(parameters, name) for name in variants}
+    models = {name: build_model(parameters, name) for name in variants}
 
     if isinstance(road, (str, RandomRoad)):
         if record_time is not None:

@@ -12,7 +12,6 @@ forces; it is an output feedthrough, never integrated.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from functools import cached_property
 from types import MappingProxyType
@@ -25,7 +24,7 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "shared_model", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
+__all__ = ["TruckModel", "build_model", "same_content", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
 
@@ -260,7 +259,11 @@ def read_only_arrays(obj, keep=()):
 
 
 def same_content(a, b) -> bool:
-    """Exact equality through dataclasses, mappings, sequences and arrays (shape, dtype and every value; NaN ≠ NaN)."""
+    """Exact equality through dataclasses, mappings, sequences and arrays (shape, dtype and every value; NaN ≠ NaN).
+
+    Whether two results, models or drawings hold the same numbers: ``==`` on objects
+    holding arrays raises or compares identity.
+    """
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape and a.dtype == b.dtype
                 and np.array_equal(a, b))
@@ -421,19 +424,3 @@ def _model_of(values: dict[str, float], variant: str) -> TruckModel:
     check_values(values, variant)
     spec = VARIANTS[variant]
     return TruckModel(values, spec, assemble(spec.elements, spec.dofs, values))
-
-
-def shared_model(parameters: TruckParameters, variant: str = "9dof") -> TruckModel:
-    """:func:`build_model`, built once per distinct design and shared by every caller asking for it.
-
-    A TruckModel is not changed after it is built (its caches fill with values
-    that depend on it alone), so the sessions of a server that show the same
-    design, or a slider move that changes only the road, share one model with its
-    eigen-decomposition and discretizations.  Keeps the 64 designs used last.
-    """
-    return _shared_model(variant, tuple(sorted(parameters.values().items())))
-
-
-@functools.lru_cache(maxsize=64)
-def _shared_model(variant: str, values: tuple) -> TruckModel:
-    return _model_of(dict(values), variant)  # the values of a TruckParameters: no second one to build

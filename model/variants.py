@@ -11,6 +11,7 @@ from .elements import BeamEnd, BodyPoint, BumpStop, Dof, Element, Friction, Grou
 
 __all__ = ["Variant", "VARIANTS", "VARIANT_NAMES", "COMMON_DOFS"]
 
+#: The DOFs every variant has, in this order; 9dof adds the beam pitch ``th_b``, 10dof the pivot height ``z_b``.
 COMMON_DOFS = ("z_ch", "th_ch", "z_c", "th_c", "z_s", "z_w1", "z_w2", "z_w3")
 
 
@@ -66,6 +67,7 @@ def _walking_beam(pivot, pivot_angle) -> tuple[Element, ...]:
     )
 
 
+#: The variants by name, each an element list the one assembler turns into M, C and K.
 VARIANTS: dict[str, Variant] = {
     "8dof": Variant(
         "8dof",
@@ -105,4 +107,5 @@ VARIANTS: dict[str, Variant] = {
     ),
 }
 
+#: The variants' names: ``8dof``, ``9dof-paper``, ``9dof`` and ``10dof``.
 VARIANT_NAMES: tuple[str, ...] = tuple(VARIANTS)

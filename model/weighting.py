@@ -150,7 +150,7 @@ def weighting_response(name: str, f_hz) -> np.ndarray:
 
 
 def weighting_gain(name: str, f_hz) -> np.ndarray:
-    """Gain |W(f)| of an ISO 2631-1 frequency weighting.
+    """Gain ``|W(f)|`` of an ISO 2631-1 frequency weighting.
 
     Parameters
     ----------

@@ -534,37 +534,6 @@ def test_8dof_mode_labels_do_not_invent_a_beam():
     assert not [lab for lab in labels if "beam" in lab], labels
 
 
-def test_shared_model_is_one_object_per_design_and_equals_a_fresh_build():
-    from model.system import shared_model
-
-    base, other = TruckParameters(), TruckParameters(k_Ls=1.5 * TruckParameters().k_Ls)
-    first = shared_model(base, "9dof")
-    assert shared_model(TruckParameters(), "9dof") is first  # equal values: the same model
-    assert shared_model(other, "9dof") is not first and shared_model(base, "8dof") is not first
-    fresh = build_model(base, "9dof")
-    assert first.equivalent(fresh) and fresh.equivalent(first)
-    np.testing.assert_array_equal(first.A, fresh.A)
-    assert not shared_model(other, "9dof").equivalent(fresh)
-
-
-def test_shared_parameters_are_validated_read_only_and_one_object_per_set_of_values():
-    from model.parameters import shared_parameters
-
-    values = TruckParameters().values()
-    shared = shared_parameters(values)
-    assert shared_parameters(dict(reversed(list(values.items())))) is shared  # the same values: the same object
-    assert shared.values() == values
-    with pytest.raises(TypeError, match="k_t1"):
-        shared.k_t1 = 2e6  # shared by every caller: read-only
-    changed = shared.updated(k_t1=2e6)  # a copy can be changed
-    changed.k_t1 = 2.5e6
-    assert shared.k_t1 == values["k_t1"]
-    assert shared_parameters(changed.values()) is not shared
-    for _ in range(2):  # invalid values raise every time, with the constructor's message
-        with pytest.raises(ValueError, match=r"k_t1 must be in"):
-            shared_parameters({**values, "k_t1": -1.0})
-
-
 def test_modes_are_computed_once_per_model_and_read_only():
     model = build_model(TruckParameters(), "9dof")
     first = model.modes()

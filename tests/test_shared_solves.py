@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dashboard.shared_solves import SOLVE_INPUTS, SharedSolves, shared_solves, solve_key
+from dashboard.shared_solves import SOLVE_INPUTS, SharedSolves, shared_model, shared_parameters, shared_solves, solve_key
 from dashboard.state import create_state
+from model import TruckParameters, build_model
 
 
 @pytest.fixture(autouse=True)
@@ -112,3 +113,30 @@ def test_sessions_sharing_a_solve_share_its_side_view_frames():
     assert two.frames is one.frames and two.drawing is one.drawing  # made once, for the shared result
     second.speed = first.speed + 2.0
     assert two.frames is not one.frames and two.frames.speed == second.speed != one.frames.speed
+
+
+def test_shared_model_is_one_object_per_design_and_equals_a_fresh_build():
+    base, other = TruckParameters(), TruckParameters(k_Ls=1.5 * TruckParameters().k_Ls)
+    first = shared_model(base, "9dof")
+    assert shared_model(TruckParameters(), "9dof") is first  # equal values: the same model
+    assert shared_model(other, "9dof") is not first and shared_model(base, "8dof") is not first
+    fresh = build_model(base, "9dof")
+    assert first.equivalent(fresh) and fresh.equivalent(first)
+    np.testing.assert_array_equal(first.A, fresh.A)
+    assert not shared_model(other, "9dof").equivalent(fresh)
+
+
+def test_shared_parameters_are_validated_read_only_and_one_object_per_set_of_values():
+    values = TruckParameters().values()
+    shared = shared_parameters(values)
+    assert shared_parameters(dict(reversed(list(values.items())))) is shared  # the same values: the same object
+    assert shared.values() == values
+    with pytest.raises(TypeError, match="k_t1"):
+        shared.k_t1 = 2e6  # shared by every caller: read-only
+    changed = shared.updated(k_t1=2e6)  # a copy can be changed
+    changed.k_t1 = 2.5e6
+    assert shared.k_t1 == values["k_t1"]
+    assert shared_parameters(changed.values()) is not shared
+    for _ in range(2):  # invalid values raise every time, with the constructor's message
+        with pytest.raises(ValueError, match=r"k_t1 must be in"):
+            shared_parameters({**values, "k_t1": -1.0})

@@ -458,15 +458,13 @@ def test_one_eigen_decomposition_per_model(monkeypatch):
         assert np.all(np.isfinite(fr.combined))
         calls.clear()
     from model import sweep as sweep_module
-    from model import system
 
-    system._shared_model.cache_clear()  # models and sweeps are shared once built: start from none
     with sweep_module._SWEEPS_LOCK:
         sweep_module._SWEEPS.clear()
     speed_sweep(P, ("8dof", "9dof"), [5.0, 10.0], Bump())
     assert len(calls) == 2  # one per swept model
     speed_sweep(P, ("8dof", "9dof"), [5.0, 10.0], Bump())
-    assert len(calls) == 2  # and none again: the same designs share their models and sweeps
+    assert len(calls) == 2  # and none again: an equal design's sweep is shared
 
 
 def test_transfer_without_eigenvectors_matches_modal_sum():

@@ -5,8 +5,8 @@
   comment: "this should happen before get_value()"); here they are skipped first.
 - ``Serializer.encode`` encodes strings, numbers, flags and plain lists of them
   directly, as Bokeh encodes them, without its reference look-ups.
-- ``Serializer.__init__`` no longer copies the ref of every model the browser has
-  into each message's serializer: a model is looked up in that set when met.
+- ``Serializer.__init__`` copies the ref of every model the browser has into each
+  message's serializer; here a model is looked up in that set when met.
 - ``Model.ref`` is kept per model; a data spec's value type without strings is
   made once per property.
 

@@ -1,19 +1,19 @@
 """Speed-up ``bokehjs_repaints``: four BokehJS 3.9 repaint costs, fixed by a page script run before the document.
 
-A slider update changes ~20 traces in ~10 plots; BokehJS then also:
+A slider update changes ~20 traces in ~10 plots; without this BokehJS also:
 
 - **rebuilt every legend**: a legend re-renders its items whenever any model
   reachable from them changes (``on_transitive_change(items, ..., {recursive: true})``),
   which through the sources' callbacks is every trace and range of the page.  Here
   it follows its items and their renderers only (what it shows);
 - **rewrote unchanged style sheets**: each repaint wrote every plot's inline
-  ``<style>`` again, invalidating the page's styles; an unchanged text is no longer written;
+  ``<style>`` again, invalidating the page's styles; here an unchanged text is not written;
 - **placed renderers through style sheets**: a renderer in a plot's frame is placed by
   its element's inline style instead (the same box), invalidating that element alone;
 - **looked every visual property up as a CSS variable** (``--bk-line-color``, ...):
   ~2,900 ``getComputedStyle`` look-ups per update, each forcing a style recalculation.
   No style sheet of Bokeh, Panel or this dashboard defines a ``--bk-`` variable
-  (``tests/test_page_resources.py``), so the look-up now finds nothing at once.
+  (``tests/test_page_resources.py``), so here the look-up finds nothing at once.
 
 Each fix first checks that what it replaces is there, and otherwise leaves BokehJS as
 it is (a console debug message): a newer BokehJS loses the speed, not the page.

@@ -3,7 +3,7 @@
 Panel (1.9) keeps one busy state for the whole process: every event any session's
 widget sends (``state._add_busy_event``) sets ``state.busy``, and that sets the
 header spinner of *every* open session.  In a class of 30, each student's
-spinner turned whenever anyone moved a slider, and every slider move paid for
+spinner turns whenever anyone moves a slider, and every slider move pays for
 30 spinner changes on and 30 off (each a property change scheduled into another
 session's document), a cost that grows with the square of the class size.
 
@@ -12,7 +12,7 @@ the session whose document is current when it starts (every Panel event and
 periodic callback runs with its session's document current); a session's
 spinner is registered with :func:`attach` and taken out of Panel's process-wide
 list.  An event with no attached session (none current, or a page that did not
-attach its spinner) goes to Panel's own handling, as before.
+attach its spinner) goes to Panel's own handling.
 """
 
 from __future__ import annotations

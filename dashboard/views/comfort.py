@@ -8,8 +8,7 @@ import numpy as np
 import panel as pn
 from bokeh.models import BoxAnnotation, ColumnDataSource, Label, LegendItem, Range1d, Span
 
-from model import Bump, DistanceRoad, RandomRoad
-from model.comfort import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT
+from model import COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT, Bump, DistanceRoad, RandomRoad
 
 from ..controls import checked_input
 from ..state import SWEEP_SPEEDS, TIME_SWEEP_DURATION, TIME_SWEEP_SPEEDS, sweep_record

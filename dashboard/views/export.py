@@ -15,7 +15,7 @@ import panel as pn
 import param
 from bokeh.models import CustomJS, Spacer
 
-from model.csv_format import format_rows
+from model import format_rows
 
 from ..exports import SessionExports, export_dir
 from ..lifecycle import when_closed

@@ -16,7 +16,7 @@ import panel as pn
 import param
 from bokeh.models import ColumnDataSource, LegendItem
 
-from model.linearization import friction_dampers
+from model import friction_dampers
 
 from ..state import RMS_OUTPUTS
 from .base import TabView

@@ -13,7 +13,7 @@ import param
 from bokeh.models import BasicTicker, ColorBar, ColumnDataSource, FactorRange, HoverTool, LinearColorMapper
 from bokeh.palettes import Greys256
 
-from model.modal import LIGHT_DAMPING, UNDAMPED_ZETA, MacMatrix, mac_matrix
+from model import LIGHT_DAMPING, UNDAMPED_ZETA, MacMatrix, mac_matrix
 
 from .base import TabView
 from .style import make_figure, set_changed, side_name

@@ -44,10 +44,10 @@ import pandas as pd
 import panel as pn
 from panel.io.state import set_curdoc
 
-from model.metrics import METRICS
-from model.parameters import SPECS_BY_NAME
-from model.study import Study, StudyParameter, evaluate_designs, pareto_front
-from model.study_analysis import elasticities, monte_carlo_summary, sobol_indices
+from model import (
+    METRICS, SPECS_BY_NAME, Study, StudyParameter, elasticities, evaluate_designs, monte_carlo_summary,
+    pareto_front, sobol_indices,
+)
 
 from ..lifecycle import when_closed
 from .base import TabView

@@ -25,9 +25,7 @@ from bokeh.events import SelectionGeometry
 from bokeh.palettes import PuOr11, Viridis256
 from bokeh.transform import dodge
 
-from model.metrics import METRICS
-from model.parameters import SPECS_BY_NAME
-from model.study import DERIVED_PARAMETERS
+from model import DERIVED_PARAMETERS, METRICS, SPECS_BY_NAME
 
 from .style import DASH, SLOT_COLORS, WIDTH, FigureParts, make_figure, outside_legend, set_changed, set_label, slot_color
 

@@ -22,8 +22,8 @@ bump-stop force F_bs_i: +1 compression, −1 rebound, 0 free).  They come
 from the simulation, never from the magnified drawing.
 
 Result keys.  ``result.variants`` is keyed by the compared side (its label,
-e.g. "9dof nonlinear"); the drawing is of that side's ``variant`` (the key
-itself for results that predate side labels).
+e.g. "9dof nonlinear"); the drawing is of that side's ``variant`` (or of the
+key itself, when it is a variant name).
 
 Pure numerics like :mod:`.geometry`: no panel or bokeh object is made here.
 """
@@ -37,12 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from model.loads import static_axle_loads
-from model.parameters import PARAMETER_SPECS
-from model.variants import VARIANTS
-from model.nonlinear import NonlinearResult
-from model.road import DistanceRoad
-from model.system import read_only_arrays
+from model import PARAMETER_SPECS, VARIANTS, DistanceRoad, NonlinearResult, static_axle_loads
 
 from ..palette import PART_COLORS
 from .geometry import GROUPS, ROLES, STATE_COLORS, Drawing, drawing
@@ -179,7 +174,11 @@ def result_drawing(result, variant: str, road: bool = True) -> Drawing:
 def _shared_drawing(values: tuple, variant: str, road_samples: int) -> Drawing:
     # a drawing depends on the design alone: a speed or road change (every session's most frequent) redraws
     # with the same one (~3 ms to build); shared, so its arrays are read-only
-    return read_only_arrays(drawing(dict(values), variant, road_samples=road_samples))
+    shared = drawing(dict(values), variant, road_samples=road_samples)
+    for value in vars(shared).values():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return shared
 
 
 def _nearest(t: np.ndarray, times: np.ndarray) -> np.ndarray:

@@ -16,7 +16,7 @@ displayed height is ``y0 + magnification · (J · f)``.  Horizontal positions ar
 fixed (small angles).  The plot's x is −s (the front axle at 0, the truck
 drives to the right).
 
-Pure: numpy, the model and the colour table (``..style``); nothing here makes a panel or
+Pure: numpy, the model and the colour table (``..palette``); nothing here makes a panel or
 bokeh object, and the tests call it without a server.
 """
 
@@ -27,9 +27,10 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from model.elements import BODIES, BeamEnd, BodyPoint, BumpStop, Dof, Ground, Mass, SpringDamper, Tire, position
-from model.road import axle_positions
-from model.variants import VARIANTS, Variant
+from model import (
+    BODIES, VARIANTS, BeamEnd, BodyPoint, BumpStop, Dof, Ground, Mass, SpringDamper, Tire, Variant, axle_positions,
+    position,
+)
 
 from ..palette import PART_COLORS
 

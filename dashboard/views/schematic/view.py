@@ -20,8 +20,7 @@ import param
 from bokeh.models import Button, Circle, CustomJS, DataRange1d, Label, MultiLine, Patches, Scatter, Slider
 from bokeh.plotting import figure
 
-from model.system import same_content
-from model.variants import VARIANTS
+from model import VARIANTS, same_content
 
 from ...after_change import AfterChange
 from ...kit import Kit, layout_sheets, tooltip
