@@ -27,7 +27,9 @@ pytestmark = pytest.mark.xdist_group("notebook")
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK = ROOT / "examples" / "teaching.ipynb"
 KERNEL_NAME = "tandem-ride-test"
-PANEL_MIME = "application/vnd.holoviews_exec.v0+json"  # Panel's output: a Bokeh document plus its comm id
+PANEL_MIME = "application/vnd.holoviews_exec.v0+json"  # Panel's and HoloViews' output: a Bokeh document, its comm id
+HOLOVIEWS_LOAD_MIME = "application/vnd.holoviews_load.v0+json"  # an extension loading BokehJS (hvplot's, Panel's)
+HVPLOT_CELLS = 6  # the code cells tagged "hvplot": bump traces, frequency response, speed sweep, nonlinear, map, Pareto
 
 
 def _kernel_manager(folder: Path) -> AsyncKernelManager:
@@ -104,7 +106,7 @@ def test_plots_and_dashboard_render_inline(executed):
     code = [c for c in nb.cells if c.cell_type == "code"]
     panel_outputs = [o for c in code for o in c.outputs
                      if o.output_type in ("display_data", "execute_result") and PANEL_MIME in o.get("data", {})]
-    assert len(panel_outputs) >= 5  # four plot rows and the dashboard (plus the extension's own output)
+    assert len(panel_outputs) >= HVPLOT_CELLS + 1  # the HoloViews plots and the dashboard (+ the extensions' output)
 
     dashboard = [c for c in code if "dashboard" in c.metadata.get("tags", [])]
     assert len(dashboard) == 1
@@ -115,3 +117,45 @@ def test_plots_and_dashboard_render_inline(executed):
     assert "docs_json" in html, html[:500]
     assert '"name":"Slider"' in html and '"name":"TabPanel"' in html and '"name":"Figure"' in html
     assert "Row" in results[-1].data.get("text/plain", "")
+
+
+def _figure_ranges(html: str, axis: str) -> list[str]:
+    # the ids of the figures' x or y ranges in a rendered Bokeh document: a range shared by several
+    # figures is written out once and referred to by its id from the others
+    return re.findall(rf'"{axis}_range":{{(?:"type":"object","name":"\w+",)?"id":"([^"]+)"', html)
+
+
+def test_hvplot_cells_render_holoviews(executed):
+    nb = executed[0]
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    # `import hvplot.pandas` in the first cell loads HoloViews' Bokeh extension into the page
+    setup = [o for o in code[0].outputs if o.output_type == "display_data"]
+    assert any(HOLOVIEWS_LOAD_MIME in o.get("data", {}) for o in setup), [list(o.get("data", {})) for o in setup]
+
+    tagged = [c for c in code if "hvplot" in c.metadata.get("tags", [])]
+    assert len(tagged) == HVPLOT_CELLS
+    for cell in tagged:
+        assert ".hvplot." in cell.source, cell.source
+        results = [o for o in cell.outputs if o.output_type == "execute_result"]
+        assert results, cell.source
+        data = results[-1].data
+        assert PANEL_MIME in data, list(data)
+        assert re.match(r":(Layout|Overlay|NdOverlay)", data["text/plain"]), data["text/plain"]  # a HoloViews object
+        assert "docs_json" in data["text/html"] and '"name":"Figure"' in data["text/html"]
+
+    # the bump run: four panels, one above the other, sharing the t axis (one x range) but not the y axes
+    bump = tagged[0]
+    assert '"z_ch"' in bump.source and ".cols(1)" in bump.source
+    result = [o for o in bump.outputs if o.output_type == "execute_result"][-1].data
+    assert result["text/plain"].startswith(":Layout")
+    for name in ("(z_ch)", "(a_z_s)", "(F_t2)", "(F_t3)", "[variant]"):
+        assert name in result["text/plain"], result["text/plain"]
+    x_ranges, y_ranges = _figure_ranges(result["text/html"], "x"), _figure_ranges(result["text/html"], "y")
+    assert len(x_ranges) == 4 and len(set(x_ranges)) == 1, x_ranges
+    assert len(set(y_ranges)) == 4, y_ranges
+
+    # the design study: a map (heat maps) and the Pareto front over the scatter of all designs
+    study_map, pareto = tagged[4], tagged[5]
+    assert "HeatMap" in [o for o in study_map.outputs if o.output_type == "execute_result"][-1].data["text/plain"]
+    text = [o for o in pareto.outputs if o.output_type == "execute_result"][-1].data["text/plain"]
+    assert "pareto_front(" in pareto.source and text.count(":Scatter") == 2 and ":Curve" in text, text
