@@ -12,7 +12,7 @@ SPEEDUPS ?= $(or $(TANDEM_RIDE_SPEEDUPS),1)
 LOCK_RUN  := requirements/run.txt
 LOCK_TEST := requirements/test.txt
 
-.PHONY: run test env test-env chromium bench screenshot clean lock
+.PHONY: run test docs env test-env chromium bench screenshot clean lock
 
 $(VENV)/.created:
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "Python >= 3.11 required, found " + sys.version' 
@@ -33,7 +33,7 @@ $(VENV)/.test-installed: $(VENV)/.installed $(LOCK_TEST)
 # the newest versions pyproject.toml allows, locked for every platform (uv reads PyPI)
 lock: $(VENV)/.created
 	$(PY) -m pip install --quiet uv
-	$(VENV)/bin/uv pip compile pyproject.toml --extra test --universal --python-version 3.11 --upgrade -o $(LOCK_TEST)
+	$(VENV)/bin/uv pip compile pyproject.toml --extra test --extra docs --universal --python-version 3.11 --upgrade -o $(LOCK_TEST)
 	$(VENV)/bin/uv pip compile pyproject.toml --universal --python-version 3.11 -c $(LOCK_TEST) -o $(LOCK_RUN)
 
 env: $(VENV)/.installed
@@ -52,7 +52,11 @@ chromium:
 run: env
 	TANDEM_RIDE_SPEEDUPS=$(SPEEDUPS) $(VENV)/bin/tandem-ride serve --port $(PORT) --exports $(EXPORTS)
 
-test: test-env chromium
+# the site in docs/_build/html; any Sphinx warning (a broken docstring, link or notebook cell) fails it
+docs: test-env
+	$(PY) -m sphinx -b html -W --keep-going -q -E docs docs/_build/html
+
+test: test-env chromium docs
 	$(PY) -m pytest -n 2 --dist loadgroup -q
 
 bench: test-env chromium
@@ -67,4 +71,4 @@ screenshot: test-env chromium
 	SCREENSHOT_PATH=$(CURDIR)/assets/screenshot.png STUDY_SCREENSHOT_PATH=$(CURDIR)/assets/study.png $(PY) -m pytest -q tests/browser -k screenshot
 
 clean:
-	rm -rf $(VENV) .pytest_cache
+	rm -rf $(VENV) .pytest_cache docs/_build docs/jupyter_execute

@@ -1,26 +1,24 @@
-"""What a student feels in the browser: key press -> plot, opening a tab, the traces CSV.
+"""What a student feels in the browser: key press -> plot, opening a tab, the traces CSV, a study map.
 
 Serves the dashboard with ``panel serve`` (as ``make run`` does, with the export
-directory) and drives headless Debian Chromium through Playwright (never
-``playwright install``: /usr/bin/chromium).  Each measure is repeated and its
-median printed against the issue's goal:
+directory and Bokeh's 15 s session lifetime) and drives headless Debian Chromium
+through Playwright (never ``playwright install``: /usr/bin/chromium).  Each measure
+is repeated and its median printed against its goal:
 
 - key press -> plot: one ArrowRight on the k_Ls slider handle (each press a new value,
-  so a new solve: until 2026-12-22 the presses alternated right and left, between two
-  values whose solves the server had kept), from the keydown to
-  the frame after the one that painted the new "B z_ch" trace, one press at a time on
-  an idle page.  The probe sees the new data in an animation frame's callbacks, before
-  BokehJS's own (queued later, by the update), which paint the plots in that frame; the
-  next frame's callbacks run after it is committed.  Until 2026-12-22 the figure was
-  taken one frame later still (two frames after the one that saw the data), printed
-  beside it as "one frame later";
-- tab opening: from the click on a tab header to the last plot paint before the server is idle (until 2026-12-22
-  to the busy spinner going off, which Panel keeps on for 500 ms at least: printed beside it);
+  so a new solve), from the keydown to the frame after the one that painted the new
+  "B z_ch" trace, one press at a time on an idle page.  The probe sees the new data in
+  an animation frame's callbacks, before BokehJS's own, which paint the plots in that
+  frame; the next frame's callbacks run after it is committed.  The time the data
+  arrived, and one frame later still, are printed beside it;
+- tab opening: from the click on a tab header to the last plot paint before the server
+  is idle (the busy spinner going off, which Panel keeps on for 500 ms at least, is
+  printed beside it);
 - the CSV: 120 s at 1 ms (120,001 rows) from the click to the file saved by the browser;
 - the Design study's default 40x40 map (3,200 evaluations): from the Run click to the "Done" status
   in the browser (sent right after the map's data).
 
-    python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 CSV exports
+    python benchmarks/bench_browser.py              # 21 key presses, each tab once, 3 maps, 3 CSV exports
     python benchmarks/bench_browser.py --presses 41 --csv 0 --maps 0
     python benchmarks/bench_browser.py --presses 21 --csv 0 --maps 0 --tabs 0 --app /tmp/old/dashboard/app.py  # A/B
     TANDEM_RIDE_SPEEDUPS=0 python benchmarks/bench_browser.py --presses 21 --csv 0 --maps 0 --tabs 0 --viewport 1280x720
@@ -202,8 +200,8 @@ def main() -> int:
     exports = tempfile.mkdtemp(prefix="bench_browser_exports_")
     os.environ["TANDEM_RIDE_EXPORTS"] = exports  # inherited by the server
     # Bokeh's own session lifetime, as `make run` serves: a page's websocket may come seconds after its GET in a slow
-    # hour, and a session discarded by then is built again for it (until 2026-12-22 the pages measured here were
-    # such, built with a 500 ms lifetime: without Panel's style sheets, which named its CDN)
+    # hour, and a session discarded by then is built again for it (with a short lifetime the pages measured are
+    # such rebuilt ones, without Panel's style sheets)
     server = PanelServer(app=Path(args.app), lifetime_ms=15_000, extra=("--static-dirs", f"exports={exports}"))
     rows = []
     try:
