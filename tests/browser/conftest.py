@@ -55,17 +55,25 @@ class Server:
         return self.log.read_text(errors="replace")
 
 
-def _serve(tmp_path_factory, env: dict[str, str]):
-    """``panel serve`` of the dashboard as `make run` serves it, with ``env`` added to its environment."""
+def _serve(tmp_path_factory, env: dict[str, str], tandem_ride: Path | None = None):
+    """The dashboard served as `make run` serves it, with ``env`` added to its environment.
+
+    ``panel serve dashboard/app.py`` of this checkout, or with ``tandem_ride`` (an installed
+    ``tandem-ride`` script) ``tandem-ride serve`` run from a folder outside the checkout.
+    """
     port = _free_port()
     log = tmp_path_factory.mktemp("server") / "panel.log"
     exports = tmp_path_factory.mktemp("exports")  # served as `make run` serves it (dashboard/exports.py)
     fh = open(log, "w")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--address", "127.0.0.1",
-         "--port", str(port), f"--allow-websocket-origin=127.0.0.1:{port}", "--static-dirs", f"exports={exports}"],
-        cwd=ROOT, stdout=fh, stderr=subprocess.STDOUT, env={**os.environ, "TANDEM_RIDE_EXPORTS": str(exports), **env},
-    )
+    if tandem_ride is None:
+        command = [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--address", "127.0.0.1",
+                   "--port", str(port), f"--allow-websocket-origin=127.0.0.1:{port}", "--static-dirs",
+                   f"exports={exports}"]
+        cwd, environment = ROOT, {**os.environ, "TANDEM_RIDE_EXPORTS": str(exports), **env}
+    else:
+        command = [str(tandem_ride), "serve", "--address", "127.0.0.1", "--port", str(port), "--exports", str(exports)]
+        cwd, environment = tmp_path_factory.mktemp("elsewhere"), {**_outside_checkout(os.environ), **env}
+    proc = subprocess.Popen(command, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT, env=environment)
     url = f"http://127.0.0.1:{port}/app"
     # First wait for the port (cheap), then one warm-up GET with a long timeout. Every GET of /app builds a
     # whole session (2-4 s), so polling it with a short timeout only piles up abandoned sessions.
@@ -87,7 +95,7 @@ def _serve(tmp_path_factory, env: dict[str, str]):
                 raise OSError(f"HTTP {resp.status}")
     except OSError as err:
         proc.terminate()
-        pytest.fail(f"panel serve did not serve {url} ({err}):\n" + log.read_text())
+        pytest.fail(f"the server did not serve {url} ({err}):\n" + log.read_text())
     yield Server(url, log, proc)
     proc.terminate()
     try:
@@ -107,3 +115,32 @@ def server(tmp_path_factory):
 def server_without_speedups(tmp_path_factory):
     """The dashboard served on the frameworks' own code only (``TANDEM_RIDE_SPEEDUPS=0``)."""
     yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "0"})
+
+
+def _outside_checkout(environ) -> dict[str, str]:
+    """``environ`` without what would let a process find this checkout or this test run's virtual environment."""
+    return {k: v for k, v in environ.items() if k not in {"PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME", "PYTHONSTARTUP"}}
+
+
+@pytest.fixture(scope="session")
+def installed_server(tmp_path_factory):
+    """``tandem-ride serve`` of the package installed (not editable) in a new virtual environment.
+
+    ``pip install`` of the checkout resolves the dependencies of pyproject.toml (as a user's
+    install does, at the locked versions), so a dependency, a module or a data file that only the
+    checkout provides fails here.  The server runs from a folder outside the checkout.
+    """
+    venv = tmp_path_factory.mktemp("venv") / "tandem-ride"
+    base = getattr(sys, "_base_executable", sys.executable)  # the interpreter this test's venv was made from
+    subprocess.run([base, "-m", "venv", str(venv)], check=True, env=_outside_checkout(os.environ))
+    python = venv / "bin" / "python"
+    install = subprocess.run(
+        [str(python), "-m", "pip", "install", "--quiet", "--no-compile", "-c", str(ROOT / "requirements" / "run.txt"),
+         str(ROOT)], capture_output=True, text=True, env=_outside_checkout(os.environ), cwd=venv)
+    if install.returncode:
+        pytest.fail("pip install of the checkout failed:\n" + install.stdout[-3000:] + install.stderr[-3000:])
+    where = subprocess.run([str(python), "-c", "import dashboard, model; print(dashboard.__file__); print(model.__file__)"],
+                           capture_output=True, text=True, check=True, cwd=venv, env=_outside_checkout(os.environ))
+    for path in where.stdout.split():
+        assert Path(path).resolve().is_relative_to(venv.resolve()), f"imported from outside the new venv: {path}"
+    yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "1"}, tandem_ride=venv / "bin" / "tandem-ride")
