@@ -123,12 +123,12 @@ def _outside_checkout(environ) -> dict[str, str]:
 
 
 @pytest.fixture(scope="session")
-def installed_server(tmp_path_factory):
-    """``tandem-ride serve`` of the package installed (not editable) in a new virtual environment.
+def installed_venv(tmp_path_factory) -> Path:
+    """A new virtual environment with the package installed from the checkout, not editable.
 
     ``pip install`` of the checkout resolves the dependencies of pyproject.toml (as a user's
     install does, at the locked versions), so a dependency, a module or a data file that only the
-    checkout provides fails here.  The server runs from a folder outside the checkout.
+    checkout provides fails what runs from here.
     """
     venv = tmp_path_factory.mktemp("venv") / "tandem-ride"
     base = getattr(sys, "_base_executable", sys.executable)  # the interpreter this test's venv was made from
@@ -143,4 +143,10 @@ def installed_server(tmp_path_factory):
                            capture_output=True, text=True, check=True, cwd=venv, env=_outside_checkout(os.environ))
     for path in where.stdout.split():
         assert Path(path).resolve().is_relative_to(venv.resolve()), f"imported from outside the new venv: {path}"
-    yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "1"}, tandem_ride=venv / "bin" / "tandem-ride")
+    return venv
+
+
+@pytest.fixture(scope="session")
+def installed_server(tmp_path_factory, installed_venv):
+    """``tandem-ride serve`` of :func:`installed_venv`'s package, run from a folder outside the checkout."""
+    yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "1"}, tandem_ride=installed_venv / "bin" / "tandem-ride")

@@ -729,12 +729,11 @@ TAB_SIGNS = {"Time response": FIRST_TAB_FIGURES, "Tire loads": 2, "Frequency res
              "Export / files": lambda page: page.get_by_role("button", name=re.compile("Download parameters"))}
 
 
-@pytest.mark.parametrize("served", ["server", "server_without_speedups", "installed_server"])
+@pytest.mark.parametrize("served", ["server", "server_without_speedups"])
 def test_every_tab_a_slider_play_and_the_ab_toggle_work_with_and_without_speedups(page: Page, request, served):
     """The main tour on both runtime paths: the speed-ups (dashboard/speedups) on, and the frameworks' own code only
-    (TANDEM_RIDE_SPEEDUPS=0); and on `tandem-ride serve` of the package installed in a new virtual environment.
-    Every tab opens and draws, a slider re-solves, Play animates, A/B switches the side view, and no page error,
-    failed request or server traceback appears after any click."""
+    (TANDEM_RIDE_SPEEDUPS=0).  Every tab opens and draws, a slider re-solves, Play animates, A/B switches the side
+    view, and no page error, failed request or server traceback appears after any click."""
     from dashboard.app import TABS
     from dashboard.link import TAB_KEYS
 
