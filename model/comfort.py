@@ -44,6 +44,15 @@ class ComfortBand:
     standard; ``lower``/``upper`` are the non-overlapping thresholds used by
     :func:`comfort_class` (lower inclusive, upper exclusive).  ``math.inf``
     marks an open upper end.
+
+    Attributes
+    ----------
+    label : str
+        The class, e.g. ``"a little uncomfortable"``.
+    iso_lower, iso_upper : float
+        The range printed in the standard, a_w in m/s².
+    lower, upper : float
+        The thresholds :func:`comfort_class` uses, a_w in m/s².
     """
 
     label: str

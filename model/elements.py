@@ -45,6 +45,13 @@ def position(at: str, values: Mapping[str, float]) -> float:
     """A longitudinal position: a parameter name, 's_1' (the front axle) or 's_p' (the bogie pivot).
 
     A float for one design; an array when ``values`` holds arrays (a batch of designs).
+
+    Parameters
+    ----------
+    at : str
+        A position parameter (e.g. ``"s_2"``, ``"s_cm1"``), ``"s_1"`` or ``"s_p"``.
+    values : mapping of str to float or ndarray
+        Parameter values by name (SI units), e.g. ``TruckModel.values``.
     """
     if at == "s_1":
         return 0.0
@@ -66,7 +73,13 @@ class Ground:
 
 @dataclass(frozen=True)
 class Dof:
-    """One generalized coordinate itself (a wheel height, a beam angle...)."""
+    """One generalized coordinate itself (a wheel height, a beam angle...).
+
+    Parameters
+    ----------
+    name : str
+        The DOF, one of the variant's ``dofs`` (e.g. ``"z_w1"``, m; ``"th_b"``, rad).
+    """
 
     name: str
 
@@ -78,7 +91,15 @@ class Dof:
 
 @dataclass(frozen=True)
 class BodyPoint:
-    """Vertical motion z + (s_g − s)·th of the point at ``at`` on a rigid body."""
+    """Vertical motion z + (s_g − s)·th of the point at ``at`` on a rigid body.
+
+    Parameters
+    ----------
+    body : {"ch", "c"}
+        The body, a key of :data:`BODIES`: the chassis or the cabin.
+    at : str
+        Where the point is: a position parameter, or ``"s_1"`` / ``"s_p"`` (see :func:`position`).
+    """
 
     body: str  # key of BODIES
     at: str  # position parameter, or 's_1' / 's_p'
@@ -98,6 +119,13 @@ class BeamEnd:
 
     ``sign=+1`` is the front end (wheel 2): it lies l_Ls ahead of the pivot,
     so a nose-up th_b lifts it.
+
+    Parameters
+    ----------
+    sign : {+1, -1}
+        +1 for the front end (wheel 2), −1 for the rear end (wheel 3).
+    pivot : Kinematic
+        The motion of the beam pivot (e.g. ``Ground()``, ``BodyPoint("ch", "s_p")``, ``Dof("z_b")``).
     """
 
     sign: int
@@ -120,6 +148,15 @@ class Mass:
     """Kinetic energy ½·value·(J q̇)²: a mass on a point or an inertia on an angle.
 
     ``translational`` masses feel gravity; inertias do not.
+
+    Parameters
+    ----------
+    value : str
+        Name of the mass parameter (kg) or the inertia parameter (kg·m²).
+    at : Kinematic
+        The point or angle the mass moves with.
+    translational : bool, default True
+        True for a mass (it feels gravity), False for a pitch inertia.
     """
 
     value: str  # parameter name
@@ -133,6 +170,17 @@ class SpringDamper:
 
     By convention ``a`` is the upper end, so J_a q − J_b q is the extension
     (+ = rebound).  ``label`` names the deflection output (e.g. 'suspension 2').
+
+    Parameters
+    ----------
+    k : str or None
+        Name of the stiffness parameter (N/m; N·m/rad between angles); None for no spring.
+    c : str or None
+        Name of the damping parameter (N·s/m; N·m·s/rad between angles); None for no damper.
+    a, b : Kinematic
+        The upper and the lower end.
+    label : str, default ""
+        Name of its deflection (extension, m); "" for none.
     """
 
     k: str | None
@@ -143,7 +191,22 @@ class SpringDamper:
 
 
 def RotationalDamper(c: str, a: Kinematic, b: Kinematic, label: str = "") -> SpringDamper:
-    """A pure rotational damper between two angles (a spring-damper with no spring)."""
+    """A pure rotational damper between two angles (a spring-damper with no spring).
+
+    Parameters
+    ----------
+    c : str
+        Name of the rotational damping parameter, N·m·s/rad (e.g. ``"c_piv"``).
+    a, b : Kinematic
+        The two angles (e.g. ``Dof("th_b")`` and ``Dof("th_ch")``, or ``Ground()``).
+    label : str, default ""
+        Name of its relative rotation, as :class:`SpringDamper` ``label``.
+
+    Returns
+    -------
+    SpringDamper
+        With ``k=None``.
+    """
     return SpringDamper(k=None, c=c, a=a, b=b, label=label)
 
 
@@ -152,6 +215,17 @@ class Tire:
     """Tire between a wheel and road input ``road`` (0, 1, 2 for axles 1..3).
 
     V = ½·k·(z_w − u)², D = ½·c·(ż_w − u̇)².
+
+    Parameters
+    ----------
+    k : str
+        Name of the tire's radial stiffness parameter, N/m (e.g. ``"k_t1"``).
+    c : str
+        Name of the tire's damping parameter, N·s/m (e.g. ``"c_t1"``).
+    wheel : Kinematic
+        The wheel's motion (e.g. ``Dof("z_w1")``).
+    road : int
+        Road input index: 0, 1, 2 for axles 1, 2, 3.
     """
 
     k: str
@@ -167,6 +241,17 @@ class Friction:
     Its force G follows dG/dδ = (F·sgn(δ̇) − G)/β with δ = (J_a − J_b) q:
     ``force`` names F (half the hysteresis band), ``transition`` names β.
     Nonlinear: only :func:`model.nonlinear.simulate_nonlinear` uses it.
+
+    Parameters
+    ----------
+    force : str
+        Name of the friction force parameter F, N (N·m on an angle), e.g. ``"F_f"``.
+    transition : str
+        Name of the transition parameter β, m (rad on an angle), e.g. ``"beta_f"``.
+    a, b : Kinematic
+        The two ends, as for the spring-damper on the same row.
+    output : str
+        Name of its force output, e.g. ``"G_f2"`` or ``"T_piv"``.
     """
 
     force: str
@@ -183,6 +268,19 @@ class BumpStop:
     d = (J_wheel − J_chassis) q is the wheel's rise towards the chassis; the
     stop pushes them apart beyond d = gap_c and pulls them together below
     d = −gap_r, with stiffness k_bs.  Nonlinear, like :class:`Friction`.
+
+    Parameters
+    ----------
+    wheel : Kinematic
+        The wheel's motion (e.g. ``Dof("z_w2")``).
+    chassis : Kinematic
+        The chassis point above the wheel (e.g. ``BodyPoint("ch", "s_2")``).
+    axle : int
+        Axle number 1..3; the force output is ``F_bs<axle>``.
+    k : str, default "k_bs"
+        Name of the stops' stiffness parameter, N/m.
+    gap_c, gap_r : str, default "gap_c", "gap_r"
+        Names of the free compression and rebound travel parameters, m.
     """
 
     wheel: Kinematic

@@ -28,7 +28,15 @@ __all__ = ["FrequencyResponse", "frequency_response", "transfer", "delayed_sum",
 
 
 def axle_delays(model, speed: float) -> np.ndarray:
-    """Time for the road to travel from axle 1 to axles 1, 2, 3 at ``speed`` (s)."""
+    """Time for the road to travel from axle 1 to axles 1, 2, 3 at ``speed`` (s).
+
+    Parameters
+    ----------
+    model : TruckModel
+        Where ``s_2`` and ``s_3`` (m) are read from (``model.values``).
+    speed : float
+        Driving speed, m/s, in (0, 100].
+    """
     speed = _checks.speed(speed)
     return np.array([0.0, model.values["s_2"], model.values["s_3"]]) / speed
 

@@ -41,7 +41,13 @@ LINEARIZATION_METHODS = ("statistical", "harmonic", "energy")
 
 
 def friction_dampers(variant: str) -> dict[str, str]:
-    """The linear damper parameter on the same row as each friction element: output → parameter name."""
+    """The linear damper parameter on the same row as each friction element: output → parameter name.
+
+    Parameters
+    ----------
+    variant : str
+        A variant name, one of :data:`VARIANT_NAMES`.
+    """
     elements = VARIANTS[variant].elements
     out = {}
     for f in (e for e in elements if isinstance(e, Friction)):
@@ -52,7 +58,13 @@ def friction_dampers(variant: str) -> dict[str, str]:
 
 
 def walk_mode(model: TruckModel) -> tuple[float, float] | None:
-    """(frequency in Hz, damping ratio) of the walking beam's walk mode, or None without a beam."""
+    """(frequency in Hz, damping ratio) of the walking beam's walk mode, or None without a beam.
+
+    Parameters
+    ----------
+    model : TruckModel
+        Any variant (8dof has no beam: None).
+    """
     analysis = modes(model)
     for label, f, zeta in zip(analysis.labels, analysis.frequency_hz, analysis.damping_ratio):
         if label.startswith("beam walk"):

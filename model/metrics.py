@@ -80,7 +80,21 @@ ROAD_FRIENDLY_MIN_ZETA = 0.20
 
 @dataclass(frozen=True)
 class Metric:
-    """One design metric: ``sense`` is "min" (smaller is better), "max", or "" (descriptive)."""
+    """One design metric: ``sense`` is "min" (smaller is better), "max", or "" (descriptive).
+
+    Attributes
+    ----------
+    name : str
+        The metric's name, its key in :data:`METRICS` and its column in a study's table.
+    unit : str
+        SI unit (``"-"`` when dimensionless).
+    label : str
+        Short description for tables and plots.
+    sense : {"min", "max", ""}
+        Whether smaller or larger is better, or neither.
+    group : str
+        Its group in :data:`METRIC_GROUPS` (``"ride"``, ``"tire loads and road"``, ``"bump"``, ``"modes"``).
+    """
 
     name: str
     unit: str

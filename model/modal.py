@@ -113,6 +113,8 @@ class ModalAnalysis:
 
     Attributes
     ----------
+    dofs : tuple of str
+        The model's DOFs: the rows of every shape.
     frequency_hz, damping_ratio, eigenvalues, labels :
         Oscillatory modes (one per complex pair), ascending in frequency.
     shapes : ndarray (n_dof, n_modes), complex
@@ -186,6 +188,11 @@ def _normalize(shape: np.ndarray) -> np.ndarray:
 @single_blas_thread
 def modes(model) -> ModalAnalysis:
     """Modal analysis of a :class:`~model.system.TruckModel`.
+
+    Parameters
+    ----------
+    model : TruckModel
+        Any variant.
 
     Returns
     -------

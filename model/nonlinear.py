@@ -40,7 +40,13 @@ def _energy_name(output: str) -> str:
 
 
 def nonlinear_output_names(model: TruckModel) -> dict[str, tuple[str, str]]:
-    """The outputs that :func:`simulate_nonlinear` adds for ``model``: name → (unit, description)."""
+    """The outputs that :func:`simulate_nonlinear` adds for ``model``: name → (unit, description).
+
+    Parameters
+    ----------
+    model : TruckModel
+        Any variant; its nonlinear elements decide the outputs.
+    """
     out: dict[str, tuple[str, str]] = {}
     for row in model.matrices.nonlinear:
         if row.kind == "friction":
@@ -62,6 +68,15 @@ class NonlinearResult(SimulationResult):
 
     ``F_t1..3`` stay the dynamic tire forces, so F_static + F_t ≥ 0 when
     lift-off is on; the accelerations include the nonlinear forces.
+
+    Parameters
+    ----------
+    model, t, u, coordinates, to_state_T :
+        As for :class:`SimulationResult`.
+    elements, forces, static, flags, substeps :
+        The attributes below.
+    energy : ndarray (N, n_elements)
+        Friction energy dissipated so far by each element, J (0 for the others), in ``elements`` order.
 
     Attributes
     ----------

@@ -42,6 +42,31 @@ class ParameterSpec:
     stiffness), whose lower bound itself is not allowed.  ``plausible`` is the
     range a real T810-class truck could have (inside ``bounds``, around the
     default) and ``plausible_why`` the one-sentence reason for it.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name, a keyword of :class:`TruckParameters`.
+    default : float
+        The T810 loaded estimate, in ``unit``.
+    unit : str
+        SI unit, e.g. ``"N/m"``.
+    symbol : str
+        The paper's symbol, LaTeX-free (``"-"`` when the paper has none).
+    doc : str
+        One-line meaning.
+    group : str
+        Control group, one of :data:`GROUPS`.
+    bounds : (float, float)
+        Allowed range (low, high), in ``unit``.
+    lower_open : bool
+        The lower bound itself is not allowed.
+    softbounds : (float, float) or None
+        The dashboard slider's range, in ``unit``.
+    plausible : (float, float) or None
+        Plausible range (lo, hi), in ``unit``.
+    plausible_why : str
+        The reason for the plausible range.
     """
 
     name: str
@@ -337,6 +362,12 @@ class TruckParameters(param.Parameterized):
     against its allowed range on assignment.  The paper's derived distances
     (``l1`` .. ``l5``, ``y1``, ``y2``, ``r``, ``l_Ls``) are read-only properties.
 
+    Parameters
+    ----------
+    **params : float
+        Values by name, SI units: any parameter of :data:`PARAMETER_SPECS` (the
+        parameter table of docs/model.md); the others keep their defaults.
+
     Examples
     --------
     >>> p = TruckParameters(k_Ls=5e5)
@@ -440,6 +471,11 @@ class ReadOnlyTruckParameters(TruckParameters):
     :meth:`TruckParameters.updated` gives a changed copy.  The values are constant
     at class level: marking an instance's parameters constant would copy all of
     them into the instance (~2 ms, three times a cold construction).
+
+    Parameters
+    ----------
+    **params : float
+        As for :class:`TruckParameters`: any parameter of :data:`PARAMETER_SPECS` by name.
     """
 
 

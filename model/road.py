@@ -67,6 +67,11 @@ def axle_positions(parameters) -> np.ndarray:
     """Axle positions s_1 = 0, s_2, s_3 (m behind the front axle).
 
     ``parameters`` is a TruckParameters or a mapping of values (``model.values``).
+
+    Parameters
+    ----------
+    parameters : TruckParameters or mapping of str to float
+        Where ``s_2`` and ``s_3`` (m) are read from.
     """
     if isinstance(parameters, Mapping):
         return np.array([0.0, float(parameters["s_2"]), float(parameters["s_3"])])
@@ -74,7 +79,15 @@ def axle_positions(parameters) -> np.ndarray:
 
 
 def time_grid(duration: float, dt: float) -> np.ndarray:
-    """Uniform grid 0..duration with step dt (the last sample at or just below duration)."""
+    """Uniform grid 0..duration with step dt (the last sample at or just below duration).
+
+    Parameters
+    ----------
+    duration : float
+        Length of the run, s, in (0, 3600].
+    dt : float
+        Time step, s, in (0, 0.1]; at most 5,000,001 samples in all.
+    """
     duration = _checks.positive(duration, "duration", "s", 3600.0)
     dt = _checks.positive(dt, "dt", "s", 0.1)
     n = int(math.floor(duration / dt + 1e-9)) + 1

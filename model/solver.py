@@ -43,6 +43,20 @@ class SimulationResult(Mapping):
     ``r["z_ch"]`` gives one output as an (N,) array; ``r.t`` the time grid,
     ``r.x`` the state trajectory, ``r.units[name]`` the unit.  Iterating gives
     every output name of the model.
+
+    Parameters
+    ----------
+    model : TruckModel
+        The model simulated.
+    t : ndarray (N,)
+        Time grid, s.
+    u : ndarray (N, 3)
+        Road height under axles 1, 2, 3, m.
+    coordinates : ndarray (N, k)
+        The trajectory in the coordinates it was computed in: real modal
+        coordinates, or the state x itself when ``to_state_T`` is None.
+    to_state_T : ndarray (k, 2n), optional
+        Maps them to the state: x = coordinates @ to_state_T.
     """
 
     def __init__(self, model: TruckModel, t: np.ndarray, u: np.ndarray, coordinates: np.ndarray, to_state_T: np.ndarray | None = None):

@@ -62,7 +62,19 @@ def package_version() -> str:
 
 @dataclass(frozen=True)
 class StudyParameter:
-    """A parameter that varies: its range, its grid size and its scale ("linear" or "log")."""
+    """A parameter that varies: its range, its grid size and its scale ("linear" or "log").
+
+    Parameters
+    ----------
+    name : str
+        A parameter of :data:`PARAMETER_SPECS` or of :data:`DERIVED_PARAMETERS` (``l_Ls``).
+    low, high : float, optional
+        The range, in the parameter's unit; default its plausible range.
+    n : int, default 21
+        Grid points of a ``"grid"`` study, 2..1000.
+    scale : {"linear", "log"}, default "linear"
+        Grid spacing and sampling: uniform, or log-uniform (needs low > 0).
+    """
 
     name: str
     low: float | None = None
@@ -309,6 +321,21 @@ def evaluate_designs(
     turns true, no further chunk starts (Dask: the pending ones are cancelled)
     and the rows done so far are returned (``attrs["cancelled"]`` is True).
     Rows are ordered by variant, then design, whichever way the study runs.
+
+    Parameters
+    ----------
+    designs : DataFrame
+        One row per design, a column per study parameter (:meth:`Study.designs`).
+    study : Study
+        The variants and metrics to evaluate (checked here).
+    chunk_size : int, default 2000
+        Designs per chunk, 1..1,000,000.
+    client : distributed.Client, optional
+        Evaluate the chunks on this Dask cluster; default in this process.
+    progress : callable (done, total), optional
+        Called with the chunks done and their total after each chunk.
+    cancelled : callable () -> bool, optional
+        Polled between chunks; True stops the evaluation.
     """
     study = study.check()
     if not 1 <= chunk_size <= 1_000_000:
@@ -469,6 +496,13 @@ def pareto_front(x, y, sense_x: str = "min", sense_y: str = "min") -> np.ndarray
     A point is dominated when another is at least as good in both and better
     in one.  O(n log n): sort by x (best first), keep the points whose y beats
     every y before them.
+
+    Parameters
+    ----------
+    x, y : array_like (n,)
+        The two metrics of each point.
+    sense_x, sense_y : {"min", "max"}, default "min"
+        Whether smaller or larger is better, for x and for y.
     """
     x, y = np.asarray(x, float), np.asarray(y, float)
     if x.shape != y.shape or x.ndim != 1:
@@ -516,7 +550,13 @@ def write_results(result: StudyResult, path: str) -> None:
 
 
 def load_study(path: str) -> Study:
-    """A :class:`Study` from a TOML file (see ``examples/study_beam.toml``)."""
+    """A :class:`Study` from a TOML file (see ``examples/study_beam.toml``).
+
+    Parameters
+    ----------
+    path : str
+        The TOML file; a bad file or field raises ``ValueError``.
+    """
     with open(path, "rb") as handle:
         try:
             data = tomllib.load(handle)

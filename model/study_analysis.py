@@ -25,6 +25,13 @@ def elasticities(results: pd.DataFrame, study) -> pd.DataFrame:
     one-sided change per step of h times its study range, as ``per_range``
     (the change of ln m over the whole range, linearized), and ``kind`` says which.
     A metric that is 0 at the base design (e.g. ``road_friendly``) has neither: NaN.
+
+    Parameters
+    ----------
+    results : DataFrame
+        The table of :func:`evaluate_designs` for the designs of ``study`` (method ``"local"``).
+    study : Study
+        The study that made the designs.
     """
     names = [p.name for p in study.parameters]
     h = study.rel_step
@@ -53,6 +60,13 @@ def sobol_indices(results: pd.DataFrame, study) -> pd.DataFrame:
     """Sobol S1 and ST with 95 % confidence intervals per variant and metric (SALib, Saltelli's estimators).
 
     Designs that could not be evaluated (NaN) make the indices of that metric NaN.
+
+    Parameters
+    ----------
+    results : DataFrame
+        The table of :func:`evaluate_designs` for the designs of ``study`` (method ``"sobol"``).
+    study : Study
+        The study that made the designs.
     """
     from SALib.analyze import sobol
 
@@ -79,6 +93,13 @@ def monte_carlo_summary(results: pd.DataFrame, study) -> pd.DataFrame:
     ``p_b_better`` is the share of designs where B is better (the metric's sense,
     :attr:`model.metrics.Metric.sense`), with its binomial standard error
     ``p_b_better_se``; NaN designs are left out and counted in ``n_failed``.
+
+    Parameters
+    ----------
+    results : DataFrame
+        The table of :func:`evaluate_designs` for the designs of ``study`` (two variants, the same designs).
+    study : Study
+        The study that made the designs; its two ``variants`` are A and B.
     """
     a_name, b_name = study.variants
     a = results[results["variant"] == a_name].set_index("design").sort_index()

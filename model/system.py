@@ -130,6 +130,15 @@ class StaticEquilibrium:
 class TruckModel:
     """A built half-truck model (see :func:`build_model`).
 
+    Parameters
+    ----------
+    values : dict of str to float
+        Every parameter value by name (SI units), already checked.
+    variant : Variant
+        The variant the matrices were assembled from.
+    matrices : Matrices
+        Its assembled M, C, K and road-input matrices (:func:`assemble`).
+
     Attributes
     ----------
     variant : str
@@ -263,6 +272,11 @@ def same_content(a, b) -> bool:
 
     Whether two results, models or drawings hold the same numbers: ``==`` on objects
     holding arrays raises or compares identity.
+
+    Parameters
+    ----------
+    a, b : object
+        The two objects to compare (any nesting of the types above).
     """
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape and a.dtype == b.dtype

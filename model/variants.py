@@ -17,7 +17,19 @@ COMMON_DOFS = ("z_ch", "th_ch", "z_c", "th_c", "z_s", "z_w1", "z_w2", "z_w3")
 
 @dataclass(frozen=True)
 class Variant:
-    """A named model: its DOFs (in order), its elements and a one-line description."""
+    """A named model: its DOFs (in order), its elements and a one-line description.
+
+    Parameters
+    ----------
+    name : str
+        The variant's name (e.g. ``"9dof"``), its key in :data:`VARIANTS`.
+    dofs : tuple of str
+        Generalized coordinates, in matrix order (:data:`COMMON_DOFS` first).
+    elements : tuple of Element
+        Masses, spring-dampers, tires, friction elements and bump stops.
+    description : str
+        One line for tables and the dashboard.
+    """
 
     name: str
     dofs: tuple[str, ...]

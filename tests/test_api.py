@@ -90,3 +90,90 @@ def test_the_model_never_imports_the_view_stack():
             names = ([node.module] if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
                      else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
             assert not {n.split(".")[0] for n in names} & view, f"{path.name} imports {names}"
+
+
+# -- every parameter of a public function or class is documented ---------------------------------------------
+
+#: Public classes a user never constructs (a function returns them, or a table holds them): their
+#: fields are documented as "Attributes", every other class's constructor as "Parameters".
+_RETURNED = {
+    "ParameterSpec", "FrequencyResponse", "ModalAnalysis", "MacMatrix", "EquivalentLinearization", "TimeDomainSweep",
+    "RideComfort", "ComfortBand", "StaticLoads", "TireLoadReport", "StochasticResponse", "SpeedSweep",
+    "VariantSweep", "SpeedLimit", "StudyResult", "Metric",
+}
+#: Classes whose ``**params`` are the parameter table itself: their docstring points at it instead.
+_PARAMETER_TABLE = {"TruckParameters", "ReadOnlyTruckParameters"}
+
+
+def _with_signature(obj) -> bool:
+    """A function, or a class a user calls (not a module, a typing alias or a Protocol, which has no constructor)."""
+    if inspect.ismodule(obj) or typing.get_origin(obj) is not None:
+        return False
+    if inspect.isclass(obj):
+        return typing.Protocol not in obj.__bases__
+    return inspect.isfunction(obj)
+
+
+_CALLABLE_NAMES = [name for name in model.__all__ if _with_signature(getattr(model, name))]
+
+
+def _undocumented(obj, section: str = "Parameters") -> list[str]:
+    """The signature parameters of ``obj`` that its numpydoc ``section`` does not name (``self`` aside).
+
+    An entry ``"n_min, n_max"`` documents both; ``*args`` and ``**kwargs`` match with or without their stars.
+    """
+    from numpydoc.docscrape import ClassDoc, FunctionDoc
+
+    # show_class_members=False: numpydoc would otherwise fill an empty Attributes section from the class itself
+    doc = ClassDoc(obj, config={"show_class_members": False}) if inspect.isclass(obj) else FunctionDoc(obj)
+    documented = {part.strip().lstrip("*") for entry in doc[section] for part in entry.name.split(",")}
+    return [name for name in inspect.signature(obj).parameters if name != "self" and name not in documented]
+
+
+def test_the_parameter_check_sees_what_is_missing():
+    def probe(a, n_min, n_max, *args, b=1, **kwargs):
+        """A probe.
+
+        Parameters
+        ----------
+        a : int
+        n_min, n_max : float
+        *args
+        kwargs : dict
+        """
+
+    assert _undocumented(probe) == ["b"]
+
+    class Probe:
+        """A probe.
+
+        Attributes
+        ----------
+        x : float
+        """
+
+        def __init__(self, x, y):
+            pass
+
+    assert _undocumented(Probe, "Attributes") == ["y"]
+    assert _undocumented(Probe) == ["x", "y"]
+
+
+def test_the_lists_of_special_classes_name_public_classes():
+    assert _RETURNED | _PARAMETER_TABLE <= set(_CALLABLE_NAMES)
+    assert all(inspect.isclass(getattr(model, name)) for name in _RETURNED | _PARAMETER_TABLE)
+
+
+@pytest.mark.parametrize("name", _CALLABLE_NAMES)
+def test_every_public_parameter_is_documented(name):
+    obj = getattr(model, name)
+    if name in _PARAMETER_TABLE:
+        kinds = [p.kind for p in inspect.signature(obj).parameters.values()]
+        assert kinds == [inspect.Parameter.VAR_KEYWORD], f"{name}: takes more than the table's **params"
+        assert "PARAMETER_SPECS" in obj.__doc__, f"{name}: the docstring does not point at the parameter table"
+        return
+    section = "Attributes" if name in _RETURNED else "Parameters"
+    missing = _undocumented(obj, section)
+    assert not missing, f"{name}: no entry in its {section!r} section for {', '.join(missing)}" + (
+        "" if name in _RETURNED or not inspect.isclass(obj)
+        else " (a class users never construct goes in _RETURNED and documents its fields as 'Attributes')")
