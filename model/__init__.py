@@ -44,7 +44,8 @@ from .study import (
     run_study,
 )
 from .study_analysis import elasticities, monte_carlo_summary, sobol_indices
-from .sweep import SpeedLimit, SpeedSweep, VariantSweep, max_safe_speed, speed_sweep
+from .sweep import speed_sweep
+from .sweep_results import SpeedLimit, SpeedSweep, VariantSweep, max_safe_speed
 from .system import TruckModel, build_model, same_content
 from .time_sweep import TimeDomainSweep, time_domain_sweep
 from .variants import COMMON_DOFS, VARIANT_NAMES, VARIANTS, Variant
