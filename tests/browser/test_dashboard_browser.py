@@ -195,6 +195,21 @@ def press_slider(page: Page, label_start: str, key: str = "ArrowRight", times: i
     return before
 
 
+def slider_resolves_and_play_animates(page: Page) -> None:
+    """On the Time response tab: a k_Ls key press re-solves side B's traces, and Play moves the side view's time."""
+    b0 = checksum(page, "B z_ch")
+    press_slider(page, "k_Ls", times=2)
+    wait_for_new_checksum(page, "B z_ch", b0)
+    wait_server_idle(page)
+    before = page.evaluate(SCHEMATIC_JS)
+    page.get_by_role("button", name="▶ Play", exact=True).click()
+    deadline = time.time() + TIMEOUT_MS / 1e3
+    while time.time() < deadline and page.evaluate(SCHEMATIC_JS)["label"] == before["label"]:
+        page.wait_for_timeout(100)
+    assert page.evaluate(SCHEMATIC_JS)["label"] != before["label"], "Play did not move the side view's time"
+    page.get_by_role("button", name="⏸ Pause", exact=True).click()
+
+
 def visible_figures(page: Page) -> list[dict]:
     return page.locator(".bk-Figure:visible").evaluate_all(FIGURES_DRAWN_JS)
 
@@ -752,17 +767,7 @@ def test_every_tab_a_slider_play_and_the_ab_toggle_work_with_and_without_speedup
         wait_server_idle(page)
         assert not watch.page_errors, f"page error after opening {title}: {watch.page_errors}"
     page.locator(".bk-tab", has_text="Time response").click()
-    b0 = checksum(page, "B z_ch")
-    press_slider(page, "k_Ls", times=2)
-    wait_for_new_checksum(page, "B z_ch", b0)
-    wait_server_idle(page)
-    before = page.evaluate(SCHEMATIC_JS)
-    page.get_by_role("button", name="▶ Play", exact=True).click()
-    deadline = time.time() + TIMEOUT_MS / 1e3
-    while time.time() < deadline and page.evaluate(SCHEMATIC_JS)["label"] == before["label"]:
-        page.wait_for_timeout(100)
-    assert page.evaluate(SCHEMATIC_JS)["label"] != before["label"], "Play did not move the side view's time"
-    page.get_by_role("button", name="⏸ Pause", exact=True).click()
+    slider_resolves_and_play_animates(page)
     for slot, variant in (("A", "8dof"), ("B", "9dof")):
         page.get_by_role("button", name=f"{slot}: {variant}", exact=True).click()
         page.wait_for_function("(v) => Bokeh.documents[0].get_model_by_name('side view').title.text.startsWith(v + ':')",

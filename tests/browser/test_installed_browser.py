@@ -8,15 +8,14 @@ from __future__ import annotations
 
 import os
 import subprocess
-import time
 
 import pytest
 from playwright.sync_api import Page
 
 from conftest import _outside_checkout
 from test_dashboard_browser import (
-    FIRST_TAB_FIGURES, SCHEMATIC_JS, TIMEOUT_MS, PageWatch, assert_clean_log, checksum, open_dashboard, press_slider,
-    wait_for_new_checksum, wait_plots_drawn, wait_server_idle,
+    FIRST_TAB_FIGURES, PageWatch, assert_clean_log, open_dashboard, slider_resolves_and_play_animates, wait_plots_drawn,
+    wait_server_idle,
 )
 
 pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("install")]
@@ -30,17 +29,7 @@ def test_the_installed_package_serves_the_working_dashboard(page: Page, installe
     drawn = [f for f in wait_plots_drawn(page) if f["drawn"] > 0]
     assert len(drawn) >= FIRST_TAB_FIGURES, f"{len(drawn)} figures drew"
     wait_server_idle(page)
-    b0 = checksum(page, "B z_ch")
-    press_slider(page, "k_Ls", times=2)
-    wait_for_new_checksum(page, "B z_ch", b0)
-    wait_server_idle(page)
-    before = page.evaluate(SCHEMATIC_JS)
-    page.get_by_role("button", name="▶ Play", exact=True).click()
-    deadline = time.time() + TIMEOUT_MS / 1e3
-    while time.time() < deadline and page.evaluate(SCHEMATIC_JS)["label"] == before["label"]:
-        page.wait_for_timeout(100)
-    assert page.evaluate(SCHEMATIC_JS)["label"] != before["label"], "Play did not move the side view's time"
-    page.get_by_role("button", name="⏸ Pause", exact=True).click()
+    slider_resolves_and_play_animates(page)
     page.wait_for_timeout(300)  # late console messages
     watch.check()
     assert_clean_log(installed_server)
