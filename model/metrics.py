@@ -223,7 +223,7 @@ def design_metrics(
         For an unknown metric, a bad setting, or an invalid design (its index,
         the parameter and its allowed range).
     """
-    names = _metric_names(metrics, limit_speeds)
+    names = metric_names(metrics, limit_speeds)
     if not duration_h > 0:
         raise ValueError(f"duration_h must be > 0 h; got {duration_h!r}")
     batch = DesignBatch(design_values(designs, base), variant)
@@ -242,7 +242,8 @@ def design_metrics(
     return result
 
 
-def _metric_names(metrics, limit_speeds) -> list[str]:
+def metric_names(metrics, limit_speeds) -> list[str]:
+    """The metric names to evaluate (``None``: every one that applies); ValueError for an unknown one or v_max without limit_speeds."""
     if metrics is None:
         return [n for n in METRICS if n != "v_max" or limit_speeds is not None]
     names = list(dict.fromkeys(metrics))
@@ -308,13 +309,19 @@ def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold) -> np.nd
     return limit
 
 
-def bump_inputs(batch: DesignBatch, bump: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """The time grid and the road under each axle of every design, (T,) and (N, T, 3), for the bump metrics."""
+def bump_road(bump: Mapping[str, float]) -> tuple[Bump, float]:
+    """The bump metrics' road and speed of ``bump`` (settings over :data:`DEFAULT_BUMP`); ValueError names a bad one."""
+    bump = {**DEFAULT_BUMP, **dict(bump)}
     unknown = sorted(set(bump) - set(DEFAULT_BUMP))
     if unknown:
         raise ValueError(f"unknown bump setting(s) {unknown}; known: {', '.join(DEFAULT_BUMP)}")
-    v = _checks.speed(bump["speed"])
-    road = Bump(bump["height"], bump["ramp_length"], bump["plateau_length"], start=v * BUMP_LEAD)
+    v = _checks.speed(bump["speed"], "bump speed")
+    return Bump(bump["height"], bump["ramp_length"], bump["plateau_length"], start=v * BUMP_LEAD), v
+
+
+def bump_inputs(batch: DesignBatch, bump: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """The time grid and the road under each axle of every design, (T,) and (N, T, 3), for the bump metrics."""
+    road, v = bump_road(bump)
     duration = (road.extent[1] + float(batch.values["s_3"].max())) / v + BUMP_SETTLE
     t = time_grid(duration, BUMP_DT)
     x = v * t[None, :, None] - batch.positions()[:, None, :]  # axle i is s_i behind axle 1

@@ -33,9 +33,12 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .metrics import METRICS, design_metrics
-from .parameters import SPECS_BY_NAME, TruckParameters
+from . import _checks
+from .metrics import METRICS, bump_road, design_metrics, metric_names
+from .parameters import SPECS_BY_NAME, TruckParameters, check_values
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
+from .spectral import random_road_band
+from .variants import VARIANT_NAMES
 
 __all__ = [
     "StudyParameter", "Study", "StudyResult", "STUDY_METHODS", "DERIVED_PARAMETERS", "MAX_DESIGNS",
@@ -204,8 +207,23 @@ class Study:
             raise ValueError(f"samples must be an integer in [2, {MAX_DESIGNS}]; got {self.samples!r}")
         if not 1e-6 <= self.rel_step <= 0.1:
             raise ValueError(f"rel_step must be in [1e-6, 0.1]; got {self.rel_step!r}")
+        unknown = [v for v in self.variants if v not in VARIANT_NAMES]
+        if unknown:
+            raise ValueError(f"unknown variant(s) {unknown}; choose from {', '.join(VARIANT_NAMES)}")
+        # the road, the exposure and the bump as design_metrics reads them: refused here, never rows of NaN
+        _checks.speed(self.speed)
+        random_road_band(self.road_class, self.n_min, self.n_max)
+        _checks.positive(self.duration_h, "duration_h", "h")
+        if self.limit_speeds is not None:
+            if len(_checks.speeds(self.limit_speeds, "limit_speeds")) < 2:
+                raise ValueError(f"limit_speeds must be at least two speeds; got {list(self.limit_speeds)}")
+        metric_names(self.metrics, self.limit_speeds)
+        bump_road(self.bump)
         TruckParameters(**self.base)  # ValueError names a bad override
-        return replace(self, parameters=tuple(p.resolved() for p in self.parameters))
+        resolved = tuple(p.resolved() for p in self.parameters)
+        for p in resolved:
+            _check_range(p, self.base, self.variants)
+        return replace(self, parameters=resolved)
 
     def to_dict(self) -> dict:
         """A JSON-ready description (the provenance stored with the results)."""
@@ -257,6 +275,21 @@ class Study:
             raise ValueError(f"the study has {len(frame)} designs; at most {MAX_DESIGNS} are allowed")
         frame.index.name = "design"
         return frame
+
+
+def _check_range(parameter: StudyParameter, base: Mapping[str, float], variants: Sequence[str]) -> None:
+    """ValueError when an end of ``parameter``'s range (the others at ``base``) is a design no variant can build."""
+    ends = pd.DataFrame({parameter.name: [parameter.low, parameter.high]})
+    values = TruckParameters(**base).values()
+    columns = _parameter_columns(ends, base)
+    for i, end in enumerate((parameter.low, parameter.high)):
+        design = {**values, **{name: float(column[i]) for name, column in columns.items()}}
+        try:
+            for variant in variants:
+                check_values(design, variant)
+        except ValueError as err:
+            raise ValueError(f"{parameter.name}: the range {parameter.low:g} .. {parameter.high:g} reaches a design "
+                             f"the model cannot build, at {end:g}: {err}") from None
 
 
 def _base_values(study: Study) -> dict[str, float]:

@@ -154,8 +154,37 @@ def test_bad_studies_are_refused_with_the_reason():
         Study([StudyParameter("l_Ls"), StudyParameter("s_3")]).check()
     with pytest.raises(ValueError, match="samples must be an integer"):
         Study([StudyParameter("k_Ls")], method="pareto", samples=0).check()
-    with pytest.raises(ValueError, match="design 0: k_Ls"):
+    # a range no design of which the model can build is refused before any design is evaluated
+    with pytest.raises(ValueError, match=r"k_Ls: the range -1 \.\. 1 .* at -1: k_Ls must be in \(0, "):
         run_study(Study([StudyParameter("k_Ls", -1.0, 1.0, n=2)], variants=("9dof",)))
+
+
+@pytest.mark.parametrize(("changes", "message"), [
+    ({"speed": -3}, r"speed must be in \(0, 100\] m/s; got -3"),
+    ({"parameters": [StudyParameter("m_ch", -5, 100)]}, r"m_ch: the range -5 \.\. 100 .* m_ch must be in \(0, 100000\] kg"),
+    ({"parameters": [StudyParameter("l_Ls", 0.5, 5.0)]}, r"l_Ls: the range .* at 5: s_2 must be in"),
+    ({"parameters": [StudyParameter("m_Ls", 0.0, 50.0)], "variants": ("9dof", "10dof")}, r"m_Ls must be > 0 kg for 10dof"),
+    ({"variants": ("8dof", "11dof")}, r"unknown variant\(s\) \['11dof'\]"),
+    ({"road_class": "Z"}, r"road_class must be one of 'A'..'H'"),
+    ({"n_min": 2.0, "n_max": 1.0}, r"n_max must be in \(2, inf\) cycles/m"),
+    ({"duration_h": 0.0}, r"duration_h must be in \(0, inf\) h"),
+    ({"limit_speeds": (10.0, 5.0)}, r"limit_speeds must be strictly increasing"),
+    ({"limit_speeds": (10.0,)}, r"limit_speeds must be at least two speeds"),
+    ({"metrics": ("v_max",)}, r"v_max needs limit_speeds"),
+    ({"bump": {"speed": 0.0}}, r"bump speed must be in \(0, 100\] m/s"),
+    ({"bump": {"hieght": 0.1}}, r"unknown bump setting\(s\) \['hieght'\]"),
+])
+def test_check_refuses_what_would_become_rows_of_nan(changes, message):
+    """Each of these passed check() once and failed design by design in run_study (rows of NaN with a reason)."""
+    study = Study(**{"parameters": [StudyParameter("l_Ls", n=2)], **changes})
+    with pytest.raises(ValueError, match=message):
+        study.check()
+
+
+def test_check_accepts_the_edges_of_what_the_model_builds():
+    """The ends of a range may touch the allowed bounds (m_Ls = 0 is fine without 10dof; l_Ls up to s_2 > 0)."""
+    Study([StudyParameter("m_Ls", 0.0, 50.0)], variants=("8dof", "9dof")).check()
+    Study([StudyParameter("l_Ls", 0.2, 2.0)], speed=100.0, limit_speeds=(5.0, 10.0), metrics=("a_w", "v_max")).check()
 
 
 def test_cli_writes_parquet_and_csv_with_provenance(tmp_path):
