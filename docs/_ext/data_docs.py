@@ -38,7 +38,7 @@ def data_doc(qualified: str) -> list[str]:
     for module_name, comments in _module_comments(package).items():
         module = importlib.import_module(module_name)
         if name in comments and getattr(module, name, None) is value:
-            return [line for line in comments[name]]
+            return list(comments[name])
     return []
 
 

@@ -72,7 +72,7 @@ def _serve(tmp_path_factory, env: dict[str, str], tandem_ride: Path | None = Non
         cwd, environment = ROOT, {**os.environ, "TANDEM_RIDE_EXPORTS": str(exports), **env}
     else:
         command = [str(tandem_ride), "serve", "--address", "127.0.0.1", "--port", str(port), "--exports", str(exports)]
-        cwd, environment = tmp_path_factory.mktemp("elsewhere"), {**_outside_checkout(os.environ), **env}
+        cwd, environment = tmp_path_factory.mktemp("elsewhere"), {**outside_checkout(os.environ), **env}
     proc = subprocess.Popen(command, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT, env=environment)
     url = f"http://127.0.0.1:{port}/app"
     # First wait for the port (cheap), then one warm-up GET with a long timeout. Every GET of /app builds a
@@ -117,7 +117,7 @@ def server_without_speedups(tmp_path_factory):
     yield from _serve(tmp_path_factory, {"TANDEM_RIDE_SPEEDUPS": "0"})
 
 
-def _outside_checkout(environ) -> dict[str, str]:
+def outside_checkout(environ) -> dict[str, str]:
     """``environ`` without what would let a process find this checkout or this test run's virtual environment."""
     return {k: v for k, v in environ.items() if k not in {"PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME", "PYTHONSTARTUP"}}
 
@@ -131,16 +131,15 @@ def installed_venv(tmp_path_factory) -> Path:
     checkout provides fails what runs from here.
     """
     venv = tmp_path_factory.mktemp("venv") / "tandem-ride"
-    base = getattr(sys, "_base_executable", sys.executable)  # the interpreter this test's venv was made from
-    subprocess.run([base, "-m", "venv", str(venv)], check=True, env=_outside_checkout(os.environ))
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, env=outside_checkout(os.environ))
     python = venv / "bin" / "python"
     install = subprocess.run(
         [str(python), "-m", "pip", "install", "--quiet", "--no-compile", "-c", str(ROOT / "requirements" / "run.txt"),
-         str(ROOT)], capture_output=True, text=True, env=_outside_checkout(os.environ), cwd=venv)
+         str(ROOT)], capture_output=True, text=True, env=outside_checkout(os.environ), cwd=venv)
     if install.returncode:
         pytest.fail("pip install of the checkout failed:\n" + install.stdout[-3000:] + install.stderr[-3000:])
     where = subprocess.run([str(python), "-c", "import dashboard, model; print(dashboard.__file__); print(model.__file__)"],
-                           capture_output=True, text=True, check=True, cwd=venv, env=_outside_checkout(os.environ))
+                           capture_output=True, text=True, check=True, cwd=venv, env=outside_checkout(os.environ))
     for path in where.stdout.split():
         assert Path(path).resolve().is_relative_to(venv.resolve()), f"imported from outside the new venv: {path}"
     return venv

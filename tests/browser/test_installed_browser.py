@@ -12,7 +12,7 @@ import subprocess
 import pytest
 from playwright.sync_api import Page
 
-from conftest import _outside_checkout
+from conftest import outside_checkout
 from test_dashboard_browser import (
     FIRST_TAB_FIGURES, PageWatch, assert_clean_log, open_dashboard, slider_resolves_and_play_animates, wait_plots_drawn,
     wait_server_idle,
@@ -38,7 +38,7 @@ def test_the_installed_package_serves_the_working_dashboard(page: Page, installe
 
 def test_the_installed_command_line_runs_the_model(installed_venv, tmp_path):
     """``tandem-ride modes`` of the installed package, outside the checkout, and its message for a bad value."""
-    run = dict(capture_output=True, text=True, cwd=tmp_path, env=_outside_checkout(os.environ), timeout=120)
+    run = dict(capture_output=True, text=True, cwd=tmp_path, env=outside_checkout(os.environ), timeout=120)
     modes = subprocess.run([str(installed_venv / "bin" / "tandem-ride"), "modes", "--variant", "9dof"], **run)
     assert modes.returncode == 0, modes.stderr
     assert "walk" in modes.stdout and "Hz" in modes.stdout, modes.stdout
