@@ -46,7 +46,7 @@ from .study import (
 from .study_analysis import elasticities, monte_carlo_summary, sobol_indices
 from .sweep import speed_sweep
 from .sweep_results import SpeedLimit, SpeedSweep, VariantSweep, max_safe_speed
-from .system import TruckModel, build_model, same_content
+from .system import TruckModel, build_model, read_only_arrays, same_content
 from .time_sweep import TimeDomainSweep, time_domain_sweep
 from .variants import COMMON_DOFS, VARIANT_NAMES, VARIANTS, Variant
 from .weighting import MIN_SAMPLE_RATE_HZ, apply_weighting, weighting_gain, weighting_response
@@ -81,5 +81,5 @@ __all__ = [
     "STUDY_METHODS", "DERIVED_PARAMETERS", "design_metrics", "METRICS", "METRIC_GROUPS", "Metric",
     "elasticities", "sobol_indices", "monte_carlo_summary",
     # files, comparisons and the command line
-    "format_rows", "same_content", "cli",
+    "format_rows", "same_content", "read_only_arrays", "cli",
 ]

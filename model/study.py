@@ -219,10 +219,10 @@ class Study:
                 raise ValueError(f"limit_speeds must be at least two speeds; got {list(self.limit_speeds)}")
         metric_names(self.metrics, self.limit_speeds)
         bump_road(self.bump)
-        TruckParameters(**self.base)  # ValueError names a bad override
+        values = TruckParameters(**self.base).values()  # ValueError names a bad override
         resolved = tuple(p.resolved() for p in self.parameters)
         for p in resolved:
-            _check_range(p, self.base, self.variants)
+            _check_range(p, values, self.variants)
         return replace(self, parameters=resolved)
 
     def to_dict(self) -> dict:
@@ -277,11 +277,10 @@ class Study:
         return frame
 
 
-def _check_range(parameter: StudyParameter, base: Mapping[str, float], variants: Sequence[str]) -> None:
-    """ValueError when an end of ``parameter``'s range (the others at ``base``) is a design no variant can build."""
+def _check_range(parameter: StudyParameter, values: Mapping[str, float], variants: Sequence[str]) -> None:
+    """ValueError when an end of ``parameter``'s range (the others at ``values``) is a design no variant can build."""
     ends = pd.DataFrame({parameter.name: [parameter.low, parameter.high]})
-    values = TruckParameters(**base).values()
-    columns = _parameter_columns(ends, base)
+    columns = _parameter_columns(ends, values)
     for i, end in enumerate((parameter.low, parameter.high)):
         design = {**values, **{name: float(column[i]) for name, column in columns.items()}}
         try:

@@ -24,7 +24,7 @@ from .assembly import Matrices, assemble
 from .parameters import TruckParameters, check_values
 from .variants import VARIANT_NAMES, VARIANTS, Variant
 
-__all__ = ["TruckModel", "build_model", "same_content", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
+__all__ = ["TruckModel", "build_model", "same_content", "read_only_arrays", "build_outputs", "state_space", "first_order_hold", "static_deflection", "OutputSet", "StaticEquilibrium", "EigenDecomposition", "eigen_decomposition"]
 
 _DOF_UNITS = {"th_ch": "rad", "th_c": "rad", "th_b": "rad"}
 
@@ -260,7 +260,15 @@ class TruckModel:
 
 
 def read_only_arrays(obj, keep=()):
-    """``obj`` (a dataclass) with its array fields made read-only, except those in ``keep``; for a shared result."""
+    """``obj`` (a dataclass) with its array fields made read-only, except those in ``keep``; for a shared result.
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        Its arrays are changed in place; ``obj`` is returned.
+    keep : sequence of ndarray, optional
+        Arrays (by identity) left writeable.
+    """
     for value in vars(obj).values():
         if isinstance(value, np.ndarray) and not any(value is kept for kept in keep):
             value.setflags(write=False)

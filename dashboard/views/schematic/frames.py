@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from model import PARAMETER_SPECS, VARIANTS, DistanceRoad, NonlinearResult, static_axle_loads
+from model import PARAMETER_SPECS, VARIANTS, DistanceRoad, NonlinearResult, read_only_arrays, static_axle_loads
 
 from ..palette import PART_COLORS
 from .geometry import GROUPS, ROLES, STATE_COLORS, Drawing, drawing
@@ -174,11 +174,7 @@ def result_drawing(result, variant: str, road: bool = True) -> Drawing:
 def _shared_drawing(values: tuple, variant: str, road_samples: int) -> Drawing:
     # a drawing depends on the design alone: a speed or road change (every session's most frequent) redraws
     # with the same one (~3 ms to build); shared, so its arrays are read-only
-    shared = drawing(dict(values), variant, road_samples=road_samples)
-    for value in vars(shared).values():
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    return shared
+    return read_only_arrays(drawing(dict(values), variant, road_samples=road_samples))
 
 
 def _nearest(t: np.ndarray, times: np.ndarray) -> np.ndarray:
