@@ -52,6 +52,7 @@ __all__ = [
     "combined_response",
     "band_variance",
     "response_channels",
+    "with_derived_channels",
     "merge_intervals",
     "sub_band_variance",
 ]
@@ -244,7 +245,11 @@ def response_channels(model, f: np.ndarray, names: Sequence[str]) -> tuple[np.nd
 
     ``names`` must contain the :data:`CORE_OUTPUTS`.
     """
-    H = transfer(model, 2j * np.pi * f, tuple(names))
+    return with_derived_channels(transfer(model, 2j * np.pi * f, tuple(names)), f, names)
+
+
+def with_derived_channels(H: np.ndarray, f: np.ndarray, names: Sequence[str]) -> tuple[np.ndarray, list[str]]:
+    """H (n_f, n_out, 3) of ``names`` (which contain the :data:`CORE_OUTPUTS`) and the :data:`DERIVED_CHANNELS` after them."""
     j_seat, j2, j3 = (list(names).index(n) for n in ("a_z_s", "F_t2", "F_t3"))
     extra = np.stack(
         [

@@ -12,25 +12,33 @@ Pure numerics: numpy.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import numpy as np
 
 from . import _checks
+from .closure import EquivalentFriction, friction_road_spectra
 from .comfort import comfort_class
-from .modal import LIGHT_SHARE
 from .loads import StaticLoads, static_axle_loads
+from .modal import LIGHT_SHARE
 from .road import RandomRoad, axle_positions
-from .spectral import CORE_OUTPUTS, combined_response, random_road_band, random_road_spectra, response_channels, temporal_psd
+from .spectral import (
+    CORE_OUTPUTS,
+    combined_response,
+    random_road_band,
+    random_road_spectra,
+    response_channels,
+    temporal_psd,
+)
 
 __all__ = [
     "DEFAULT_OUTPUTS",
+    "LIGHT_METRICS",
     "StochasticResponse",
     "random_road_response",
-    "stationary_vdv",
     "stationary_msdv",
-    "LIGHT_METRICS",
+    "stationary_vdv",
 ]
 
 #: The derived metrics of :attr:`StochasticResponse.light_modes` and the channels they come from.
@@ -104,10 +112,14 @@ class StochasticResponse:
         "dlc1".."dlc3" (tire forces) → tuple of (mode label, f_hz, zeta,
         share) for every lightly damped mode (ζ < 0.02) whose band
         f_d·(1 ± 3ζ) carries at least 10 % of that quantity's variance
-        (f_hz is the damped frequency f_d); ``()`` when none.  For a single
+        (f_hz is the damped frequency f_d); ``()`` when none.  With friction
+        they are the equivalent model's modes, named after the nearest linear mode.  For a single
         resonance that band holds (2/π)·atan(3) ≈ 80 % of the peak's
         variance, so a large share means the r.m.s. scales with the small,
         uncertain damping (≈ 1/√ζ).  See :meth:`warnings`.
+    friction : EquivalentFriction or None
+        With ``friction=True``: the converged equivalent linearization of each
+        friction element (c_e, k_e, the iteration count); else None.
     """
 
     variant: str
@@ -134,6 +146,7 @@ class StochasticResponse:
     road_psd: np.ndarray
     units: dict = field(default_factory=dict)
     light_modes: dict = field(default_factory=dict)
+    friction: EquivalentFriction | None = None
 
     def warnings(self) -> list[str]:
         """One sentence per (quantity, lightly damped mode) of :attr:`light_modes`, largest share first.
@@ -173,8 +186,16 @@ def random_road_response(
     n_min: float | None = None,
     n_max: float | None = None,
     n_points: int = 2000,
+    friction: bool = False,
 ) -> StochasticResponse:
     """r.m.s. response to a random ISO 8608 road, from the frequency response.
+
+    With ``friction=True`` the leaf-spring and pivot friction of
+    :func:`model.simulate_nonlinear` (Dahl's law) is included by Gaussian
+    closure (:mod:`model.closure`): each element becomes a Maxwell element
+    whose rates follow from the response statistics on this road at this
+    speed, iterated to a fixed point; bump stops and lift-off are not
+    included (the Gaussian response has neither).
 
     σ² = ∫ ``|H_comb(f)|²`` Gd(f/v)/v df over the road's temporal band
     v·n_min .. v·n_max, with H_comb the single-profile response (axle delays
@@ -216,6 +237,10 @@ def random_road_response(
         n_max may be ``math.inf``).  A RandomRoad carries its own band.
     n_points : int
         Log-grid points over the band, in [200, 200000].
+    friction : bool
+        Linearize the friction elements (F_f at the rear springs, T_piv at the
+        pivot) by Gaussian closure; the result's ``friction`` reports c_e, k_e
+        and the iterations.
 
     Returns
     -------
@@ -231,6 +256,8 @@ def random_road_response(
         band: its random-road variance is infinite.  The message names the
         variant, the mode, its frequency and ζ, and the damping parameters,
         now zero, that would damp it.
+    FrictionClosureError
+        (a ValueError) With ``friction=True``, when the closure's iteration does not converge.
     """
     cls, lo, hi = random_road_band(road_class, n_min, n_max)
     v = _checks.speed(speed)
@@ -241,7 +268,12 @@ def random_road_response(
     model.outputs.index(names)  # ValueError for unknown names
     all_names = list(dict.fromkeys(names + CORE_OUTPUTS))
     speeds = np.array([v])
-    spectra = random_road_spectra(model, cls, speeds, lo, hi, n_points, all_names)
+    equivalent = None
+    if friction:
+        spectra, equivalent, transfer_at = friction_road_spectra(model, cls, v, lo, hi, n_points, all_names)
+    else:
+        spectra = random_road_spectra(model, cls, speeds, lo, hi, n_points, all_names)
+        transfer_at = lambda f: response_channels(model, f, all_names)
     sigma = dict(zip(spectra.channels, spectra.sigma[0]))
 
     # the PSDs for plotting, on the integration grid or the caller's
@@ -249,7 +281,7 @@ def random_road_response(
         f_out, Hc_out, Gu_out = spectra.f_hz, spectra.combined[0], spectra.road_psd[0]
     else:
         f_out = _checks.frequencies(f_hz)
-        H_out, _ = response_channels(model, f_out, all_names)
+        H_out, _ = transfer_at(f_out)
         Hc_out = combined_response(H_out, f_out, axle_positions(model.values), speeds)[0]
         Gu_out = temporal_psd(cls, f_out, speeds)[0]
     in_band = (f_out >= v * lo * (1 - 1e-12)) & (f_out <= v * hi * (1 + 1e-12))
@@ -300,4 +332,5 @@ def random_road_response(
         road_psd=Gu_out,
         units={n: model.outputs.units[n] for n in names},
         light_modes=light,
+        friction=equivalent,
     )
