@@ -8,7 +8,10 @@
    study would otherwise run) against :func:`model.metrics.design_metrics` on
    batches, in the same run, for the random-road metrics, with the largest
    relative difference of the shared metrics (a_w, a_wf, DLC, pitch r.m.s.).
-2. A Monte Carlo over 16 plausible ranges, both variants (2 evaluations per
+2. Friction by Gaussian closure (``design_metrics(..., model="friction")``)
+   against the linear batch, per design, alternated in one run (the study
+   metrics a_w, DLC, road stress, travel), 8dof and 9dof.
+3. A Monte Carlo over 16 plausible ranges, both variants (2 evaluations per
    design), on a LocalCluster of 1 and of 2 single-threaded worker processes:
    the speed-up, and the estimate for 10⁷ designs on 32 workers.
 Prints measured numbers only; nothing is asserted.
@@ -27,7 +30,7 @@ import numpy as np  # noqa: E402
 
 from model import TruckParameters, build_model, random_road_response  # noqa: E402
 from model.metrics import METRIC_GROUPS, design_metrics  # noqa: E402
-from model.study import Study, StudyParameter, run_study  # noqa: E402
+from model import Study, StudyParameter, run_study  # noqa: E402
 
 # what build_model + random_road_response also gives (the suspension travel would add three channels)
 ROAD_METRICS = [m for m in (*METRIC_GROUPS["ride"], *METRIC_GROUPS["tire loads and road"]) if m not in ("v_max", "travel_rms", "stop_probability")]
@@ -58,10 +61,30 @@ def loop_vs_batch(n_loop: int = 200, n_batch: int = 2000) -> None:
               f"({1 / t_batch:,.0f}/s): {t_loop / t_batch:.1f}x faster; largest relative difference {worst:.1e}")
 
 
+def friction_vs_linear(n_designs: int = 400, rounds: int = 3) -> None:
+    from model import plausible_ranges
+
+    rng = np.random.default_rng(1)
+    designs = {k: rng.uniform(lo, hi, n_designs) for k, (lo, hi) in plausible_ranges().items()}
+    metrics = ["a_w", "dlc_max", "road_stress", "travel_rms"]
+    print(f"2. friction (Gaussian closure) vs linear, {n_designs} plausible designs, class C at 15 m/s, alternated x{rounds}")
+    for variant in ("8dof", "9dof"):
+        for model in ("linear", "friction"):  # compile / warm
+            design_metrics({k: v[:4] for k, v in designs.items()}, variant, metrics=metrics, model=model)
+        best = {"linear": np.inf, "friction": np.inf}
+        for _ in range(rounds):
+            for model in ("linear", "friction"):
+                t0 = time.perf_counter()
+                design_metrics(designs, variant, metrics=metrics, model=model)
+                best[model] = min(best[model], (time.perf_counter() - t0) / n_designs)
+        print(f"   {variant}: linear {best['linear'] * 1e3:.3f} ms/design, friction {best['friction'] * 1e3:.3f} ms/design: "
+              f"{best['friction'] / best['linear']:.1f}x the linear cost (goal <= 10x)")
+
+
 def dask_scaling(n_designs: int) -> None:
     study = Study([StudyParameter(n) for n in MC_PARAMETERS], method="monte_carlo", samples=n_designs, seed=2,
                   metrics=("a_w", "road_stress", "rear_wear", "dlc_max", "liftoff_margin"))
-    print(f"2. Monte Carlo, {n_designs:,} designs x 2 variants, {len(MC_PARAMETERS)} parameters, chunks of 2000")
+    print(f"3. Monte Carlo, {n_designs:,} designs x 2 variants, {len(MC_PARAMETERS)} parameters, chunks of 2000")
     times = {}
     results = {}
     for workers in (1, 2):
@@ -89,6 +112,7 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} cores")
     loop_vs_batch()
+    friction_vs_linear()
     if not args.skip_dask:
         dask_scaling(args.designs)
 

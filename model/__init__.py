@@ -14,6 +14,7 @@ The modules below are its implementation: their names may move between versions.
 
 from . import cli
 from .assembly import assemble
+from .closure import EquivalentFriction, FrictionClosureError
 from .comfort import (
     COMFORT_BANDS, EU_A8_ACTION, EU_A8_LIMIT, EU_VDV_ACTION, EU_VDV_LIMIT, ComfortBand, RideComfort, comfort_class,
     ride_comfort,
@@ -39,14 +40,13 @@ from .road import Bump, DistanceRoad, ProfileRoad, RandomRoad, Road, TimeRoad, a
 from .roughness import ISO8608_GD_N0, iso8608_profile, road_psd
 from .solver import SimulationResult, simulate
 from .stochastic import StochasticResponse, random_road_response
-from .study import (
-    DERIVED_PARAMETERS, STUDY_METHODS, Study, StudyParameter, StudyResult, evaluate_designs, load_study, pareto_front,
-    run_study,
-)
+from .study import DERIVED_PARAMETERS, STUDY_METHODS, STUDY_MODELS, Study, StudyParameter, load_study
+from .study_run import StudyResult, evaluate_designs, pareto_front, run_study
 from .study_analysis import elasticities, monte_carlo_summary, sobol_indices
 from .sweep import speed_sweep
 from .sweep_results import SpeedLimit, SpeedSweep, VariantSweep, max_safe_speed
 from .system import TruckModel, build_model, read_only_arrays, same_content
+from .time_metrics import nonlinear_design_metrics
 from .time_sweep import TimeDomainSweep, time_domain_sweep
 from .variants import COMMON_DOFS, VARIANT_NAMES, VARIANTS, Variant
 from .weighting import MIN_SAMPLE_RATE_HZ, apply_weighting, weighting_gain, weighting_response
@@ -68,7 +68,7 @@ __all__ = [
     "modes", "ModalAnalysis", "mac_matrix", "MacMatrix", "light_modes", "LIGHT_DAMPING", "UNDAMPED_ZETA",
     # the nonlinear truck in the frequency domain
     "equivalent_linearization", "EquivalentLinearization", "friction_dampers", "walk_mode", "LINEARIZATION_METHODS",
-    "time_domain_sweep", "TimeDomainSweep",
+    "time_domain_sweep", "TimeDomainSweep", "EquivalentFriction", "FrictionClosureError",
     # ride comfort and tire loads
     "ride_comfort", "RideComfort", "comfort_class", "ComfortBand", "COMFORT_BANDS",
     "EU_A8_ACTION", "EU_A8_LIMIT", "EU_VDV_ACTION", "EU_VDV_LIMIT",
@@ -78,7 +78,7 @@ __all__ = [
     "speed_sweep", "SpeedSweep", "VariantSweep", "max_safe_speed", "SpeedLimit",
     # design studies
     "Study", "StudyParameter", "StudyResult", "run_study", "load_study", "evaluate_designs", "pareto_front",
-    "STUDY_METHODS", "DERIVED_PARAMETERS", "design_metrics", "METRICS", "METRIC_GROUPS", "Metric",
+    "STUDY_METHODS", "STUDY_MODELS", "DERIVED_PARAMETERS", "design_metrics", "nonlinear_design_metrics", "METRICS", "METRIC_GROUPS", "Metric",
     "elasticities", "sobol_indices", "monte_carlo_summary",
     # files, comparisons and the command line
     "format_rows", "same_content", "read_only_arrays", "cli",

@@ -62,7 +62,8 @@ def _parser() -> argparse.ArgumentParser:
 
     study = sub.add_parser("study", help="run a design study (a TOML spec) and write its table (Parquet or CSV)")
     study.add_argument("spec", help="study file, e.g. examples/study_beam.toml")
-    study.add_argument("--out", required=True, help="results file: .parquet, or .csv (+ a .json with the study and analysis)")
+    study.add_argument("--out", required=True, help="results file: .parquet, or .csv (+ a .json with the study and analysis); "
+                       "or a directory: a Parquet dataset the workers write chunk by chunk (a second run resumes it)")
     where = study.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on this Dask scheduler (tcp://host:8786)")
     where.add_argument("--workers", type=int, metavar="N", help="run the chunks on a local Dask cluster of N workers")
@@ -131,17 +132,26 @@ def _modes(args) -> int:
 
 
 def _study(args) -> int:
-    from .study import load_study, run_study, write_results
+    from .study import load_study
+    from .study_run import run_study, write_results
 
     study = load_study(args.spec)
     if args.workers is not None and not 1 <= args.workers <= 512:
         raise ValueError(f"--workers must be in [1, 512]; got {args.workers}")
+    dataset = not args.out.endswith((".parquet", ".csv"))
     done = run_study(study, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
-                     progress=lambda k, n: print(f"\rchunk {k}/{n}", end="", file=sys.stderr, flush=True))
+                     progress=lambda k, n: print(f"\rchunk {k}/{n}", end="", file=sys.stderr, flush=True),
+                     out=args.out if dataset else None)
     print(file=sys.stderr)
-    write_results(done, args.out)
-    rows, failed = len(done.results), int((done.results["error"] != "").sum())
-    print(f"{rows} rows ({study.method}, {len(study.variants)} variant(s)) written to {args.out}; {failed} designs not evaluated")
+    if dataset:
+        counts = done.results.attrs["dataset"]
+        rows, failed = counts["rows"], counts["errors"]
+        print(f"{rows} rows ({study.method}, {len(study.variants)} variant(s)) in the dataset {args.out}: chunks written "
+              f"{counts['written']}, already there {counts['skipped']}; {failed} designs not evaluated")
+    else:
+        write_results(done, args.out)
+        rows, failed = len(done.results), int((done.results["error"] != "").sum())
+        print(f"{rows} rows ({study.method}, {len(study.variants)} variant(s)) written to {args.out}; {failed} designs not evaluated")
     if done.summary is not None:
         print(done.summary.to_string(index=False, max_rows=40))
     return 0

@@ -54,8 +54,8 @@ Pure numerics: numpy, scipy.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Mapping, Sequence
 
 import numpy as np
 from scipy.special import ndtr
@@ -63,15 +63,29 @@ from scipy.special import ndtr
 from . import _checks
 from ._batch_kernel import response_extremes
 from .batch import DesignBatch, design_values
-from .batch_spectral import batch_road_sigma
+from .batch_spectral import BatchSpectra, batch_road_sigma
+from .closure import EquivalentSystem, solve_closure
 from .road import Bump, time_grid
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
 from .roughness import road_class as canonical_class
 from .sweep import DEFAULT_COMFORT_THRESHOLD, max_safe_speed
 from .system import first_order_hold
 
-__all__ = ["Metric", "METRICS", "METRIC_GROUPS", "design_metrics", "modal_metrics", "bump_metrics", "DEFAULT_BUMP",
-           "ROAD_FRIENDLY_MAX_HZ", "ROAD_FRIENDLY_MIN_ZETA"]
+__all__ = [
+    "DEFAULT_BUMP",
+    "METRICS",
+    "METRIC_GROUPS",
+    "ROAD_FRIENDLY_MAX_HZ",
+    "ROAD_FRIENDLY_MIN_ZETA",
+    "ROAD_MODELS",
+    "Metric",
+    "bump_metrics",
+    "design_metrics",
+    "modal_metrics",
+]
+
+#: How :func:`design_metrics` evaluates the random-road metrics: the linear model, or with friction by Gaussian closure.
+ROAD_MODELS: tuple[str, ...] = ("linear", "friction")
 
 #: EU 96/53/EC Annex II: the road-friendly suspension's limits.
 ROAD_FRIENDLY_MAX_HZ = 2.0
@@ -181,6 +195,7 @@ def design_metrics(
     limit_speeds: Sequence[float] | None = None,
     comfort_threshold: float = DEFAULT_COMFORT_THRESHOLD,
     bump: Mapping[str, float] | None = None,
+    model: str = "linear",
 ) -> dict[str, np.ndarray]:
     """Metrics of N designs of one variant on a random ISO 8608 road.
 
@@ -209,6 +224,12 @@ def design_metrics(
         Each design drives over it from rest on level road (0.5 s of lead, 3 s
         of settling after axle 3), solved exactly (:func:`model.simulate`'s
         first-order hold, dt = 2 ms).
+    model : {"linear", "friction"}
+        ``"friction"`` evaluates the random-road metrics (and ``v_max``, one
+        closure per speed) with the leaf-spring and pivot friction linearized
+        by Gaussian closure (:mod:`model.closure`), as
+        ``random_road_response(..., friction=True)``; the modal and bump
+        metrics stay those of the linear model.
 
     Returns
     -------
@@ -224,15 +245,19 @@ def design_metrics(
         the parameter and its allowed range).
     """
     names = metric_names(metrics, limit_speeds)
+    if model not in ROAD_MODELS:
+        raise ValueError(f"model must be one of {', '.join(ROAD_MODELS)} for design_metrics; got {model!r}")
     if not duration_h > 0:
         raise ValueError(f"duration_h must be > 0 h; got {duration_h!r}")
     batch = DesignBatch(design_values(designs, base), variant)
     out: dict[str, np.ndarray] = {}
     errors = np.full(batch.size, "", dtype=object)
     if any(n not in _MODAL and n not in _BUMP for n in names):
-        _road_metrics(batch, canonical_class(road_class), float(speed), n_min, n_max, n_points, duration_h, out, errors, names)
+        friction = model == "friction"
+        _road_metrics(batch, canonical_class(road_class), float(speed), n_min, n_max, n_points, duration_h, out, errors, names, friction)
         if "v_max" in names:
-            out["v_max"] = _speed_limit(batch, canonical_class(road_class), limit_speeds, n_min, n_max, n_points, comfort_threshold)
+            out["v_max"] = _speed_limit(batch, canonical_class(road_class), limit_speeds, n_min, n_max, n_points, comfort_threshold,
+                                        friction)
     if any(n in _MODAL for n in names):
         out.update(modal_metrics(batch))
     if any(n in _BUMP for n in names):
@@ -258,13 +283,23 @@ def metric_names(metrics, limit_speeds) -> list[str]:
 _TRAVEL = {f"travel{i}": (f"z_w{i}", f"z_ch_a{i}") for i in (1, 2, 3)}
 
 
-def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, errors, names) -> None:
+def _equivalent(batch, cls, speed, n_min, n_max, n_points, errors):
+    """The designs with their friction linearized at this road and speed; a design whose closure failed is marked."""
+    closure = solve_closure(batch, cls, speed, n_min, n_max, n_points)
+    for d, why in closure.failed.items():
+        errors[d] = why
+    return EquivalentSystem(batch, closure), closure.failed
+
+
+def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, errors, names, friction=False) -> None:
     # the pitch and travel channels cost a modal sum each: only when asked for
     travel = {"travel_rms", "stop_probability"} & set(names)
-    spectra = batch_road_sigma(batch, cls, [speed], n_min, n_max, n_points, outputs=["th_ch"] if "pitch_rms" in names else [],
+    system, failed = _equivalent(batch, cls, speed, n_min, n_max, n_points, errors) if friction else (batch, {})
+    spectra = batch_road_sigma(system, cls, [speed], n_min, n_max, n_points, outputs=["th_ch"] if "pitch_rms" in names else [],
                                differences=_TRAVEL if travel else None)
+    spectra.sigma[list(failed)] = np.nan
     for d, why in spectra.reason.items():
-        errors[d] = why
+        errors[d] = errors[d] or why
     rms = {name: spectra.rms(name)[:, 0] for name in spectra.channels}
     T = duration_h * 3600.0
     out["a_w"], out["a_wf"] = rms["Wk·a_z_s"], rms["Wf·a_z_s"]
@@ -294,11 +329,23 @@ def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, er
     out["liftoff_margin"] = (1.0 - 3.0 * dlc).min(axis=1)
 
 
-def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold) -> np.ndarray:
+def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold, friction=False) -> np.ndarray:
     v = np.asarray(speeds, dtype=float)
     if v.ndim != 1 or v.size < 2 or not np.all(np.diff(v) > 0) or not v[0] > 0:
         raise ValueError(f"limit_speeds must be at least two strictly increasing speeds > 0 m/s; got {speeds!r}")
-    spectra = batch_road_sigma(batch, cls, v, n_min, n_max, n_points)
+    if friction:  # the equivalent model depends on the speed: one closure each
+        errors = np.full(batch.size, "", dtype=object)
+        parts = []
+        for speed in v:
+            system, failed = _equivalent(batch, cls, float(speed), n_min, n_max, n_points, errors)
+            part = batch_road_sigma(system, cls, [speed], n_min, n_max, n_points)
+            part.sigma[list(failed)] = np.nan
+            parts.append(part)
+        sigma = np.concatenate([p.sigma for p in parts], axis=1)
+        reason = {d: why for p in parts for d, why in p.reason.items()} | {int(d): errors[d] for d in np.flatnonzero(errors != "")}
+        spectra = BatchSpectra(parts[0].channels, sigma, v, reason)
+    else:
+        spectra = batch_road_sigma(batch, cls, v, n_min, n_max, n_points)
     a_w = spectra.rms("Wk·a_z_s")
     margin = 1.0 - 3.0 * (np.stack([spectra.rms(f"F_t{i}") for i in (1, 2, 3)], axis=-1) / batch.static_tire_loads[:, None, :]).max(axis=-1)
     limit = np.full(batch.size, np.nan)

@@ -11,7 +11,7 @@ speed, the metrics and the method:
   ranges, and the probability that B beats A;
 * ``"pareto"``: random designs and the non-dominated set of two metrics.
 
-:func:`run_study` evaluates the designs in chunks (vectorized over the
+:func:`model.study_run.run_study` evaluates the designs in chunks (vectorized over the
 designs of a chunk, :func:`model.metrics.design_metrics`): in this process by
 default, or on a Dask cluster (``client=``, ``scheduler=`` or ``workers=``).
 Each chunk is evaluated the same way wherever it runs, so the results are
@@ -26,27 +26,39 @@ from __future__ import annotations
 import json
 import math
 import tomllib
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from importlib import metadata
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from . import _checks
-from .metrics import METRICS, bump_road, design_metrics, metric_names
+from .metrics import METRICS, bump_road, metric_names
 from .parameters import SPECS_BY_NAME, TruckParameters, check_values
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
 from .spectral import random_road_band
 from .variants import VARIANT_NAMES
 
 __all__ = [
-    "StudyParameter", "Study", "StudyResult", "STUDY_METHODS", "DERIVED_PARAMETERS", "MAX_DESIGNS",
-    "run_study", "evaluate_designs", "evaluate_chunk", "pareto_front", "load_study", "write_results", "package_version",
+    "DERIVED_PARAMETERS",
+    "MAX_DESIGNS",
+    "STUDY_METHODS",
+    "STUDY_MODELS",
+    "Study",
+    "StudyParameter",
+    "load_study",
+    "package_version",
 ]
 
 #: The methods of a :class:`Study`: a full grid, local elasticities, Sobol indices, a Monte Carlo and a Pareto front.
 STUDY_METHODS = ("grid", "local", "sobol", "monte_carlo", "pareto")
+#: How a study evaluates the random-road metrics: the linear model; with friction by Gaussian closure (frequency
+#: domain, batched); or the full nonlinear truck (friction, bump stops, lift-off) in the time domain.
+STUDY_MODELS = ("linear", "friction", "nonlinear")
+#: Allowed seeds and seconds per seed of a nonlinear study's time-domain runs.
+NONLINEAR_SEEDS = (1, 64)
+NONLINEAR_DURATION_S = (10.0, 3600.0)
 #: A study evaluates at most this many designs per variant (a session's bound in the dashboard is lower).
 MAX_DESIGNS = 10_000_000
 #: Study parameters that are not table rows: (unit, plausible range, meaning).
@@ -85,7 +97,7 @@ class StudyParameter:
     n: int = 21
     scale: str = "linear"
 
-    def resolved(self) -> "StudyParameter":
+    def resolved(self) -> StudyParameter:
         """With the range filled in from the parameter table's plausible range, and checked."""
         if self.name in DERIVED_PARAMETERS:
             unit, plausible, _ = DERIVED_PARAMETERS[self.name]
@@ -154,6 +166,18 @@ class Study:
         Seed of the random and Sobol designs.
     rel_step : float
         Relative step of the local central differences.
+    model : {"linear", "friction", "nonlinear"}
+        How the random-road metrics are evaluated (:data:`STUDY_MODELS`):
+        the linear model; with the leaf-spring and pivot friction by Gaussian
+        closure (batched, :func:`model.design_metrics` ``model="friction"``);
+        or time-domain runs of the nonlinear truck with friction, bump stops
+        and lift-off (:func:`model.nonlinear_design_metrics`; ``v_max`` is
+        not offered).  The modal and bump metrics are the linear model's in
+        every case.
+    seeds : int
+        ``model="nonlinear"``: independent random roads per design, 1..64.
+    duration_s : float
+        ``model="nonlinear"``: seconds driven on each, after 5 s of settling, 10..3600.
 
     :meth:`check` raises ``ValueError`` naming a bad field and its allowed values.
     """
@@ -173,6 +197,9 @@ class Study:
     samples: int = 1000
     seed: int = 1
     rel_step: float = 1e-3
+    model: str = "linear"
+    seeds: int = 2
+    duration_s: float = 60.0
 
     def __post_init__(self):
         object.__setattr__(self, "parameters", tuple(StudyParameter(**p) if isinstance(p, Mapping) else p for p in self.parameters))
@@ -183,7 +210,7 @@ class Study:
         if self.limit_speeds is not None:
             object.__setattr__(self, "limit_speeds", tuple(float(v) for v in self.limit_speeds))
 
-    def check(self) -> "Study":
+    def check(self) -> Study:
         """Raise ValueError for a study that cannot run; return the study with its ranges resolved."""
         if self.method not in STUDY_METHODS:
             raise ValueError(f"method must be one of {', '.join(STUDY_METHODS)}; got {self.method!r}")
@@ -214,10 +241,18 @@ class Study:
         _checks.speed(self.speed)
         random_road_band(self.road_class, self.n_min, self.n_max)
         _checks.positive(self.duration_h, "duration_h", "h")
-        if self.limit_speeds is not None:
-            if len(_checks.speeds(self.limit_speeds, "limit_speeds")) < 2:
-                raise ValueError(f"limit_speeds must be at least two speeds; got {list(self.limit_speeds)}")
+        if self.limit_speeds is not None and len(_checks.speeds(self.limit_speeds, "limit_speeds")) < 2:
+            raise ValueError(f"limit_speeds must be at least two speeds; got {list(self.limit_speeds)}")
         metric_names(self.metrics, self.limit_speeds)
+        if self.model not in STUDY_MODELS:
+            raise ValueError(f"model must be one of {', '.join(STUDY_MODELS)}; got {self.model!r}")
+        if self.model == "nonlinear":
+            if "v_max" in self.metrics:
+                raise ValueError("the metric v_max is not offered with model='nonlinear' (a time-domain speed search per design)")
+            _checks.integer(self.seeds, "seeds", *NONLINEAR_SEEDS)
+            _checks.number(self.duration_s, "duration_s", "s", low=NONLINEAR_DURATION_S[0], high=NONLINEAR_DURATION_S[1])
+            if not math.isfinite(self.n_max):
+                raise ValueError(f"n_max must be finite with model='nonlinear' (a time-domain road); got {self.n_max!r}")
         bump_road(self.bump)
         values = TruckParameters(**self.base).values()  # ValueError names a bad override
         resolved = tuple(p.resolved() for p in self.parameters)
@@ -230,7 +265,7 @@ class Study:
         return json.loads(json.dumps(asdict(self)))
 
     @classmethod
-    def from_dict(cls, data: Mapping) -> "Study":
+    def from_dict(cls, data: Mapping) -> Study:
         """From :meth:`to_dict`'s form or a TOML file's tables (``[parameters.NAME]``, ``[road]``, ``[base]``)."""
         data = dict(data)
         params = data.pop("parameters", {})
@@ -318,267 +353,6 @@ def _parameter_columns(designs: pd.DataFrame, base: Mapping[str, float]) -> dict
         half = designs["l_Ls"].to_numpy(dtype=float)
         columns["s_2"], columns["s_3"] = pivot - half, pivot + half
     return columns
-
-
-def evaluate_chunk(designs: pd.DataFrame, study: Study) -> pd.DataFrame:
-    """Metrics of a chunk of designs for every variant of the study: the unit of work of :func:`run_study`."""
-    columns = _parameter_columns(designs, study.base)
-    frames = []
-    for variant in study.variants:
-        metrics = design_metrics(
-            columns, variant, base=TruckParameters(**study.base), metrics=study.metrics, road_class=study.road_class,
-            speed=study.speed, n_min=study.n_min, n_max=study.n_max, duration_h=study.duration_h,
-            limit_speeds=study.limit_speeds, bump=study.bump,
-        )
-        frame = designs.copy()
-        frame.insert(0, "variant", variant)
-        for name, values in metrics.items():
-            frame[name] = values
-        frames.append(frame)
-    return pd.concat(frames)
-
-
-def evaluate_designs(
-    designs: pd.DataFrame,
-    study: Study,
-    *,
-    chunk_size: int = 2000,
-    client=None,
-    progress: Callable[[int, int], None] | None = None,
-    cancelled: Callable[[], bool] | None = None,
-) -> pd.DataFrame:
-    """Evaluate ``designs`` in chunks of ``chunk_size``, here or on a Dask ``client``.
-
-    ``progress(done, total)`` is called after each chunk; when ``cancelled()``
-    turns true, no further chunk starts (Dask: the pending ones are cancelled)
-    and the rows done so far are returned (``attrs["cancelled"]`` is True).
-    Rows are ordered by variant, then design, whichever way the study runs.
-
-    Parameters
-    ----------
-    designs : DataFrame
-        One row per design, a column per study parameter (:meth:`Study.designs`).
-    study : Study
-        The variants and metrics to evaluate (checked here).
-    chunk_size : int, default 2000
-        Designs per chunk, 1..1,000,000.
-    client : distributed.Client, optional
-        Evaluate the chunks on this Dask cluster; default in this process.
-    progress : callable (done, total), optional
-        Called with the chunks done and their total after each chunk.
-    cancelled : callable () -> bool, optional
-        Polled between chunks; True stops the evaluation.
-    """
-    study = study.check()
-    if not 1 <= chunk_size <= 1_000_000:
-        raise ValueError(f"chunk_size must be in [1, 1000000]; got {chunk_size!r}")
-    chunks = [designs.iloc[i : i + chunk_size] for i in range(0, len(designs), chunk_size)]
-    parts: list[pd.DataFrame] = []
-    stopped = False
-    if client is None:
-        for done, chunk in enumerate(chunks, 1):
-            if cancelled is not None and cancelled():
-                stopped = True
-                break
-            parts.append(evaluate_chunk(chunk, study))
-            if progress is not None:
-                progress(done, len(chunks))
-    else:
-        from distributed import as_completed
-
-        # the chunks and the study go to the workers as data, not inside the task graph
-        study_on_workers = client.scatter(study, broadcast=True)
-        futures = client.map(evaluate_chunk, client.scatter(chunks), study=study_on_workers, pure=False)
-        order = {f.key: i for i, f in enumerate(futures)}
-        got: dict[int, pd.DataFrame] = {}
-        for done, future in enumerate(as_completed(futures), 1):
-            got[order[future.key]] = future.result()
-            if progress is not None:
-                progress(done, len(chunks))
-            if cancelled is not None and cancelled():
-                client.cancel([f for f in futures if not f.done()])
-                stopped = True
-                break
-        parts = [got[i] for i in sorted(got)]
-    if parts:
-        frame = pd.concat(parts).reset_index()
-    else:  # cancelled before the first chunk
-        frame = pd.DataFrame(columns=["design", "variant", *designs.columns, *study.metrics, "error"])
-    frame = frame.sort_values(["variant", "design"], kind="stable", key=_variant_order(study)).reset_index(drop=True)
-    frame.attrs.update(study=study.to_dict(), version=package_version(), cancelled=stopped)
-    return frame
-
-
-def _variant_order(study: Study):
-    rank = {v: i for i, v in enumerate(study.variants)}
-    return lambda col: col.map(rank) if col.name == "variant" else col
-
-
-@dataclass(frozen=True, eq=False)
-class StudyResult:
-    """A study's table and its analysis.
-
-    Attributes
-    ----------
-    study : Study
-    results : DataFrame
-        One row per design and variant: ``variant``, ``design``, the parameters, the metrics, ``error``.
-    summary : DataFrame or None
-        local: elasticities (metric × parameter, per variant); sobol: S1, S1_conf,
-        ST, ST_conf; monte_carlo: per metric the distributions of A, B and
-        B − A and P(B better); pareto: None (see ``front``).
-    front : DataFrame or None
-        pareto: the non-dominated rows of each variant.
-    """
-
-    study: Study
-    results: pd.DataFrame
-    summary: pd.DataFrame | None = None
-    front: pd.DataFrame | None = None
-
-    def to_dataframe(self) -> pd.DataFrame:
-        """The study's designs as a tidy table with units: one row per design and variant.
-
-        Returns
-        -------
-        pandas.DataFrame
-            A copy of ``results`` (``design``, ``variant``, the study
-            parameters, the metrics, ``error``), rows by variant then design;
-            for a pareto study also ``on_front`` (bool: the row is on its
-            variant's front, ``front``).  ``df.attrs`` keep ``study``,
-            ``version`` and ``cancelled`` and add ``units``: every column's
-            unit, from the parameter table (``PARAMETER_SPECS``, or
-            ``DERIVED_PARAMETERS`` for ``l_Ls``) and :data:`~model.metrics.METRICS`
-            ("-" dimensionless; "" for ``design``, ``variant``, ``error`` and
-            ``on_front``).
-
-        Examples
-        --------
-        A map of a metric over two parameters, one panel per variant::
-
-            done = run_study(Study([StudyParameter("l_Ls", n=9), StudyParameter("c_piv", n=9)]))
-            df = done.to_dataframe()
-            df.hvplot.heatmap(x="l_Ls", y="c_piv", C="a_w", by="variant", subplots=True)  # import hvplot.pandas
-            df.attrs["units"]["c_piv"]                                                    # 'N·m·s/rad'
-        """
-        frame = self.results.copy()
-        if self.front is not None:
-            frame["on_front"] = frame.index.isin(self.front.index)
-        units = {}
-        for column in frame.columns:
-            if column in METRICS:
-                units[column] = METRICS[column].unit
-            elif column in DERIVED_PARAMETERS:
-                units[column] = DERIVED_PARAMETERS[column][0]
-            elif column in SPECS_BY_NAME:
-                units[column] = SPECS_BY_NAME[column].unit
-            else:  # design, variant, error, on_front
-                units[column] = ""
-        frame.attrs["units"] = units  # copy() gave the frame its own copy of the attrs
-        return frame
-
-
-def run_study(study: Study, *, client=None, scheduler: str | None = None, workers: int | None = None,
-              chunk_size: int = 2000, progress=None, cancelled=None) -> StudyResult:
-    """Make the designs of ``study``, evaluate them (here, or on Dask), and analyse them.
-
-    Parameters
-    ----------
-    study : Study
-    client : distributed.Client, optional
-        Run the chunks on this cluster.
-    scheduler : str, optional
-        Address of a Dask scheduler to connect to (e.g. ``"tcp://10.0.0.5:8786"``).
-    workers : int, optional
-        Start a ``LocalCluster`` of this many single-threaded workers for the run.
-    chunk_size, progress, cancelled :
-        See :func:`evaluate_designs`.
-    """
-    study = study.check()
-    designs = study.designs()
-    if client is None and (scheduler is not None or workers is not None):
-        from distributed import Client, LocalCluster
-
-        if scheduler is not None:
-            with Client(scheduler) as own:
-                return run_study(study, client=own, chunk_size=chunk_size, progress=progress, cancelled=cancelled)
-        with LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as own:
-            return run_study(study, client=own, chunk_size=chunk_size, progress=progress, cancelled=cancelled)
-    results = evaluate_designs(designs, study, chunk_size=chunk_size, client=client, progress=progress, cancelled=cancelled)
-    if results.attrs.get("cancelled"):
-        return StudyResult(study, results)
-    from . import study_analysis as analysis
-
-    if study.method == "local":
-        return StudyResult(study, results, analysis.elasticities(results, study))
-    if study.method == "sobol":
-        return StudyResult(study, results, analysis.sobol_indices(results, study))
-    if study.method == "monte_carlo":
-        return StudyResult(study, results, analysis.monte_carlo_summary(results, study))
-    if study.method == "pareto":
-        x, y = study.metrics[:2]
-        fronts = [group[pareto_front(group[x], group[y], METRICS[x].sense, METRICS[y].sense)] for _, group in results.groupby("variant", sort=False)]
-        return StudyResult(study, results, front=pd.concat(fronts))
-    return StudyResult(study, results)
-
-
-def pareto_front(x, y, sense_x: str = "min", sense_y: str = "min") -> np.ndarray:
-    """Mask of the non-dominated points of (x, y); NaN points are never on the front.
-
-    A point is dominated when another is at least as good in both and better
-    in one.  O(n log n): sort by x (best first), keep the points whose y beats
-    every y before them.
-
-    Parameters
-    ----------
-    x, y : array_like (n,)
-        The two metrics of each point.
-    sense_x, sense_y : {"min", "max"}, default "min"
-        Whether smaller or larger is better, for x and for y.
-    """
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    if x.shape != y.shape or x.ndim != 1:
-        raise ValueError(f"x and y must be 1-D of one length; got {x.shape} and {y.shape}")
-    signs = []
-    for sense, name in ((sense_x, "sense_x"), (sense_y, "sense_y")):
-        if sense not in ("min", "max"):
-            raise ValueError(f"{name} must be 'min' or 'max'; got {sense!r}")
-        signs.append(1.0 if sense == "min" else -1.0)
-    sx, sy = signs[0] * x, signs[1] * y
-    ok = np.isfinite(sx) & np.isfinite(sy)
-    index = np.flatnonzero(ok)
-    order = index[np.lexsort((sy[index], sx[index]))]  # by x, ties by y
-    mask = np.zeros(x.size, dtype=bool)
-    best_x, best_y = np.inf, np.inf
-    for i in order:
-        if sy[i] < best_y:
-            mask[i], best_x, best_y = True, sx[i], sy[i]
-        elif sy[i] == best_y and sx[i] == best_x:
-            mask[i] = True  # an exact copy of a front point: neither dominates the other
-    return mask
-
-
-def write_results(result: StudyResult, path: str) -> None:
-    """Write a study's table: Parquet (the study, version and analysis in its metadata) or CSV plus a JSON sidecar.
-
-    The Parquet file reads back with ``pandas.read_parquet``; its
-    ``DataFrame.attrs`` hold ``study`` (the spec), ``version`` and, for the
-    analysing methods, ``summary`` (records).
-    """
-    frame = result.results.copy()
-    frame.attrs = dict(result.results.attrs)
-    if result.summary is not None:
-        frame.attrs["summary"] = json.loads(result.summary.to_json(orient="records"))
-    if result.front is not None:
-        frame["on_front"] = frame.index.isin(result.front.index)
-    if path.endswith(".parquet"):
-        frame.to_parquet(path, index=False)
-    elif path.endswith(".csv"):
-        frame.to_csv(path, index=False)
-        with open(path[:-4] + ".json", "w") as handle:
-            json.dump(frame.attrs, handle, indent=2)
-    else:
-        raise ValueError(f"--out must end in .parquet or .csv; got {path!r}")
 
 
 def load_study(path: str) -> Study:

@@ -99,18 +99,18 @@ def test_the_model_never_imports_the_view_stack():
 _RETURNED = {
     "ParameterSpec", "FrequencyResponse", "ModalAnalysis", "MacMatrix", "EquivalentLinearization", "TimeDomainSweep",
     "RideComfort", "ComfortBand", "StaticLoads", "TireLoadReport", "StochasticResponse", "SpeedSweep",
-    "VariantSweep", "SpeedLimit", "StudyResult", "Metric",
+    "VariantSweep", "SpeedLimit", "StudyResult", "Metric", "EquivalentFriction",
 }
 #: Classes whose ``**params`` are the parameter table itself: their docstring points at it instead.
 _PARAMETER_TABLE = {"TruckParameters", "ReadOnlyTruckParameters"}
 
 
 def _with_signature(obj) -> bool:
-    """A function, or a class a user calls (not a module, a typing alias or a Protocol, which has no constructor)."""
+    """A function, or a class a user calls (not a module, a typing alias, a Protocol or an exception: the model raises those)."""
     if inspect.ismodule(obj) or typing.get_origin(obj) is not None:
         return False
     if inspect.isclass(obj):
-        return typing.Protocol not in obj.__bases__
+        return typing.Protocol not in obj.__bases__ and not issubclass(obj, BaseException)
     return inspect.isfunction(obj)
 
 

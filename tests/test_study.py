@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import os
+
 import json
 import subprocess
 import sys
@@ -13,7 +16,7 @@ import pytest
 from model import TruckParameters
 from model.metrics import design_metrics
 from model.parameters import PARAMETER_SPECS, SPECS_BY_NAME
-from model.study import Study, StudyParameter, evaluate_designs, load_study, pareto_front, run_study
+from model import Study, StudyParameter, evaluate_designs, load_study, pareto_front, run_study
 
 # every mass, inertia, stiffness and damping: a_w, DLC and the frequencies are homogeneous of degree 0 in them
 SCALED = [s.name for s in PARAMETER_SPECS if s.unit in ("kg", "kg·m²", "N/m", "N·s/m", "N·m·s/rad") and s.name not in ("m_Ls", "k_p", "c_p", "c_piv", "k_bs")]
@@ -108,7 +111,7 @@ def test_pareto_front_equals_brute_force_dominance():
     np.testing.assert_array_equal(pareto_front(x, y, "min", "max"), pareto_front(x, -y))
 
 
-def test_study_runs_identically_on_a_dask_cluster():
+def test_study_runs_identically_on_a_dask_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     study = Study([StudyParameter("l_Ls", n=6), StudyParameter("c_piv", n=5)], variants=("8dof", "9dof"),
                   metrics=("a_w", "road_stress", "f_walk"))
@@ -116,8 +119,15 @@ def test_study_runs_identically_on_a_dask_cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         remote = evaluate_designs(study.designs(), study, chunk_size=4, client=client)
+        written = run_study(study, client=client, chunk_size=4, out=str(tmp_path / "run"), progress=lambda *_: None)
+        workers = set(client.run(os.getpid).values())
     pd.testing.assert_frame_equal(local, remote, check_exact=False, rtol=1e-12)
     assert remote.attrs["study"] == study.check().to_dict()
+    # the workers wrote the dataset: 8 part files, read back whole by pandas
+    assert len(list((tmp_path / "run").glob("part-*.parquet"))) == 8 and os.getpid() not in workers
+    back = pd.read_parquet(tmp_path / "run").sort_values(["variant", "design"]).reset_index(drop=True)
+    pd.testing.assert_frame_equal(back, local, check_exact=False, rtol=1e-12)
+    pd.testing.assert_frame_equal(written.results, local, check_exact=False, rtol=1e-12, check_dtype=False)
 
 
 def test_cancel_stops_between_chunks():
@@ -173,6 +183,11 @@ def test_bad_studies_are_refused_with_the_reason():
     ({"metrics": ("v_max",)}, r"v_max needs limit_speeds"),
     ({"bump": {"speed": 0.0}}, r"bump speed must be in \(0, 100\] m/s"),
     ({"bump": {"hieght": 0.1}}, r"unknown bump setting\(s\) \['hieght'\]"),
+    ({"model": "quasi-linear"}, r"model must be one of linear, friction, nonlinear; got 'quasi-linear'"),
+    ({"model": "nonlinear", "metrics": ("v_max",), "limit_speeds": (5.0, 10.0)}, r"v_max is not offered with model='nonlinear'"),
+    ({"model": "nonlinear", "seeds": 0}, r"seeds must be an integer in \[1, 64\]"),
+    ({"model": "nonlinear", "duration_s": 5.0}, r"duration_s must be in \[10, 3600\] s"),
+    ({"model": "nonlinear", "n_max": math.inf}, r"n_max must be finite with model='nonlinear'"),
 ])
 def test_check_refuses_what_would_become_rows_of_nan(changes, message):
     """Each of these passed check() once and failed design by design in run_study (rows of NaN with a reason)."""
@@ -187,7 +202,9 @@ def test_check_accepts_the_edges_of_what_the_model_builds():
     Study([StudyParameter("l_Ls", 0.2, 2.0)], speed=100.0, limit_speeds=(5.0, 10.0), metrics=("a_w", "v_max")).check()
 
 
-def test_cli_writes_parquet_and_csv_with_provenance(tmp_path):
+def test_cli_writes_parquet_and_csv_with_provenance(tmp_path, capsys):
+    from model import cli
+
     spec = tmp_path / "spec.toml"
     spec.write_text('method = "pareto"\nvariants = ["8dof", "9dof"]\nmetrics = ["a_w", "road_stress"]\nsamples = 30\n'
                     '[road]\nclass = "D"\nspeed = 12.0\n[parameters.l_Ls]\n[parameters.c_piv]\nhigh = 5000.0\n')
@@ -205,6 +222,13 @@ def test_cli_writes_parquet_and_csv_with_provenance(tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(csv, keep_default_na=False, na_values=[""]).drop(columns="error"),
                                   table.drop(columns="error"), check_dtype=False, rtol=1e-12)
     assert json.loads((tmp_path / "r.json").read_text())["study"]["method"] == "pareto"
+    # a directory: the dataset, and a second run resumes it (nothing left to write)
+    folder = tmp_path / "dataset"
+    for written in ("chunks written 1, already there 0", "chunks written 0, already there 1"):
+        assert cli.main(["study", str(spec), "--out", str(folder)]) == 0  # in this process: the command is the same
+        assert written in capsys.readouterr().out
+    pd.testing.assert_frame_equal(pd.read_parquet(folder).sort_values(["variant", "design"]).reset_index(drop=True),
+                                  table.drop(columns="on_front"), check_dtype=False, rtol=1e-12)
     spec.write_text('method = "grid"\n[parameters.k_Ls]\nlow = 7\nhigh = 1\n')
     run = subprocess.run([sys.executable, "-m", "model", "study", str(spec), "--out", str(out)], capture_output=True, text=True)
     assert run.returncode == 2 and "k_Ls: the range must be finite with low < high" in run.stderr
