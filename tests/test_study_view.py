@@ -17,7 +17,7 @@ from dashboard.app import App
 from dashboard.views.study import CHUNK_SIZE, MAX_EVALUATIONS, UNCERTAIN, StudyJob
 from dashboard.views.study_plots import fmt
 from model.metrics import METRICS
-from model.study import Study, StudyParameter, pareto_front, run_study
+from model import Study, StudyParameter, pareto_front, run_study
 
 
 @pytest.fixture
@@ -55,6 +55,25 @@ def test_tab_is_built_and_offers_every_method(app):
     assert view.metric.value == "a_w" and view.metric2.value == "road_stress"
     assert view.points.value == 40 and view.samples.value == 1000
     assert "l_Ls" in view.parameter1.options.values() and "k_Ls" in view.parameter1.options.values()
+
+
+@pytest.mark.parametrize("model, extra", [("friction", {}), ("nonlinear", {"seeds": 1, "duration_s": 30.0})])
+def test_the_model_menu_runs_the_study_with_that_model(app, model, extra):
+    view = app.study
+    assert set(view.model.options.values()) == {"linear", "friction", "nonlinear"} and view.model.value == "linear"
+    view.method.value = "sweep"
+    view.model.value = model
+    assert model in view.about.object or "closure" in view.about.object
+    assert view.run(background=False, points=(2,)), view.status.object
+    expected = direct(app, [StudyParameter("l_Ls", n=2)], "grid", ("a_w",), model=model, **extra).results
+    data = view.plots.sweep_source.data
+    np.testing.assert_array_equal(data["a"], side(expected, "8dof", "a_w"))
+    np.testing.assert_array_equal(data["b"], side(expected, "9dof", "a_w"))
+    assert f"{model} model" in view.status.object
+    # the session's bound follows the model's cost
+    view.points.value, view.method.value = 100, "map"
+    assert not view.run(background=False)
+    assert "with the " + model + " model" in view.status.object
 
 
 def test_map_holds_the_values_of_run_study(app):
@@ -289,7 +308,7 @@ def test_same_variant_on_both_sides(app):
     assert view.run(background=False, points=(3, 3))
     data = view.plots.map_source.data
     np.testing.assert_array_equal(data["a"], data["b"])
-    assert not np.any(data["d"]) and "9 evaluations (9 designs, 8dof)" in view.status.object
+    assert not np.any(data["d"]) and "9 evaluations (9 designs, 8dof, linear model)" in view.status.object
     view.method.value = "monte_carlo"
     view.samples.value = 100
     assert view.run(background=False)

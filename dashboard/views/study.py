@@ -1,8 +1,9 @@
 """Design study: which design is best, which parameters matter, and does B beat A over the estimates' uncertainty.
 
-The tab runs a :class:`model.study.Study` of the two compared variants (sides A and B of the
-session, their linear models) at the sliders' parameters, on a random road of the sidebar's
-ISO 8608 class at its speed:
+The tab runs a :class:`model.Study` of the two compared variants (sides A and B of the
+session) at the sliders' parameters, on a random road of the sidebar's ISO 8608 class at its
+speed, with the model of the Model menu (:data:`MODELS`): the linear one, the friction of the leaf
+springs and the pivot by Gaussian closure, or the full nonlinear truck in the time domain:
 
 * **1-D sweep** of parameter 1 and **2-D map** of parameter 1 × parameter 2 (grids);
 * **Pareto**: random designs of parameters 1 and 2, and each side's non-dominated front of two metrics;
@@ -63,8 +64,18 @@ STUDY_METHOD = {"sweep": "grid", "map": "grid", "pareto": "pareto", "local": "lo
                 "monte_carlo": "monte_carlo"}
 #: A session runs at most this many evaluations (designs × distinct variants) per study.
 MAX_EVALUATIONS = 20_000
+#: The model menu: label -> ``Study.model``.
+MODELS = {"Linear": "linear", "Friction (Gaussian closure)": "friction", "Nonlinear (time domain)": "nonlinear"}
+#: What each model lets a session run, in evaluations: a friction design costs about 8× a linear one, a
+#: nonlinear one (:data:`NONLINEAR_RUNS`) about 150×.
+MODEL_LIMITS = {"linear": MAX_EVALUATIONS, "friction": 4_000, "nonlinear": 200}
+#: The time-domain runs of each nonlinear design: one road of 30 s (a quick look; the sampling error of an r.m.s.
+#: is a few percent, docs/studies.md).
+NONLINEAR_RUNS = {"seeds": 1, "duration_s": 30.0}
 #: Designs per chunk: progress moves (and a cancel is seen) every ~0.1 s per lane.
 CHUNK_SIZE = 200
+#: Designs per chunk of each model, for the same ~0.1 s.
+MODEL_CHUNKS = {"linear": CHUNK_SIZE, "friction": 25, "nonlinear": 1}
 #: Seconds between two progress updates of the page.
 PROGRESS_EVERY = 0.3
 GRID_POINTS = (2, 100)
@@ -215,7 +226,7 @@ class StudyJob:
         per = len(self.request.lane_study.variants)
         now = time.perf_counter()
         with self.lock:
-            self.done[lane] = min(chunks * CHUNK_SIZE, len(self.request.parts[lane])) * per
+            self.done[lane] = min(chunks * MODEL_CHUNKS[self.request.study.model], len(self.request.parts[lane])) * per
             post = not self.pending and now - self.posted >= PROGRESS_EVERY
             if post:
                 self.pending, self.posted = True, now
@@ -262,7 +273,7 @@ def _run_lane(job: StudyJob, lane: int) -> None:
     """Evaluate one lane's designs (on a pool thread); cancelled before its first chunk, it returns no rows."""
     request, frame, error = job.request, None, None
     try:
-        frame = evaluate_designs(request.parts[lane], request.lane_study, chunk_size=CHUNK_SIZE,
+        frame = evaluate_designs(request.parts[lane], request.lane_study, chunk_size=MODEL_CHUNKS[request.study.model],
                                  progress=lambda done, _total: job.progressed(lane, done), cancelled=job.cancelled)
     except Exception as err:  # noqa: BLE001 - a design the model refuses: the message goes to the status
         error = err
@@ -279,6 +290,7 @@ class StudyView(TabView):
         self.job: StudyJob | None = None
         width = dict(width=190)
         self.method = pn.widgets.Select(label="Method", options=METHODS, value="map", **width)
+        self.model = pn.widgets.Select(label="Model", options=MODELS, value="linear", **width)
         options = {f"{name} [{unit_of(name)}]": name for name in PARAMETERS}
         self.parameter1 = pn.widgets.Select(label="Parameter 1", options=options, value="l_Ls", **width)
         self.parameter2 = pn.widgets.Select(label="Parameter 2", options=options, value="c_piv", **width)
@@ -305,6 +317,7 @@ class StudyView(TabView):
                       "local": [self.tornado_text, bokeh(p.tornado_figure)], "sobol": [bokeh(p.sobol_figure)],
                       "monte_carlo": [self.mc_text, bokeh(p.mc_figure)]}
         self.method.param.watch(self._method_changed, "value")
+        self.model.param.watch(lambda _event: setattr(self.about, "object", self._about(self.method.value)), "value")
         self.map_toggle.param.watch(lambda event: self.plots.map_mode(event.new), "value")
         self.run_button.on_click(lambda _event: self.run())
         self.cancel_button.on_click(lambda _event: self.cancel())
@@ -356,13 +369,15 @@ class StudyView(TabView):
                                  "is descriptive")
         variants = (s.variant_a, s.variant_b)
         unique = tuple(dict.fromkeys(variants))
+        model = self.model.value
         study = Study(parameters=parameters, method=STUDY_METHOD[kind], variants=variants, metrics=metrics,
-                      road_class=s.road_class, speed=float(s.speed), base=dict(s.values), samples=samples, seed=1).check()
-        count = design_count(kind, parameters, samples)
-        if count * len(unique) > MAX_EVALUATIONS:
+                      road_class=s.road_class, speed=float(s.speed), base=dict(s.values), samples=samples, seed=1,
+                      model=model, **(NONLINEAR_RUNS if model == "nonlinear" else {})).check()
+        count, limit = design_count(kind, parameters, samples), MODEL_LIMITS[model]
+        if count * len(unique) > limit:
             raise ValueError(f"this study needs {count * len(unique):,} evaluations ({count:,} designs × {len(unique)} "
-                             f"variant{'s' if len(unique) > 1 else ''}); a session may run at most {MAX_EVALUATIONS:,}: "
-                             "lower the grid points or the samples")
+                             f"variant{'s' if len(unique) > 1 else ''}); a session may run at most {limit:,} with the "
+                             f"{model} model: lower the grid points or the samples")
         # a lane runs the distinct variants (Study.check wants two for a Monte Carlo: its lanes evaluate a table)
         lane_study = replace(study, variants=unique, **({"method": "grid"} if kind == "monte_carlo" else {}))
         designs = study.designs()
@@ -459,7 +474,7 @@ class StudyView(TabView):
         else:
             self.progress.value = 100
             self._say(f"Done: {job.request.evaluations:,} evaluations ({outcome.total:,} designs, "
-                      f"{' and '.join(dict.fromkeys(outcome.study.variants))}) in {seconds:.1f} s."
+                      f"{' and '.join(dict.fromkeys(outcome.study.variants))}, {outcome.study.model} model) in {seconds:.1f} s."
                       + (" Tap a design to apply it to the sliders." if outcome.kind in ("sweep", "map", "pareto") else ""))
 
     def _show(self, outcome: Outcome) -> bool:
@@ -535,11 +550,16 @@ class StudyView(TabView):
 
     def _about(self, kind: str) -> str:
         s = self.state
-        sides = f"A {s.variant_a} (solid, blue) and B {s.variant_b} (dashed, red), their linear models"
+        model = self.model.value
+        how = {"linear": "their linear models",
+               "friction": "with leaf-spring and pivot friction by Gaussian closure (the modal and bump metrics linear)",
+               "nonlinear": (f"the nonlinear truck (friction, bump stops, lift-off), {NONLINEAR_RUNS['seeds']} road of "
+                             f"{NONLINEAR_RUNS['duration_s']:g} s per design: a sampling error of a few percent")}[model]
+        sides = f"A {s.variant_a} (solid, blue) and B {s.variant_b} (dashed, red), {how}"
         what = method_note(kind, len(UNCERTAIN))
         tap = " Tap a point or cell to apply that design to the sliders." if kind in ("sweep", "map", "pareto") else ""
         return (f"{what} Both sides: {sides}, on a random road {self.road_text()} (the sidebar's class and speed). "
-                f"At most {MAX_EVALUATIONS:,} evaluations per study.{tap}")
+                f"At most {MODEL_LIMITS[model]:,} evaluations per study with this model.{tap}")
 
     def _update(self, *_) -> None:
         values = design_values(self.state.values)
@@ -549,7 +569,7 @@ class StudyView(TabView):
         self.about.object = self._about(self.method.value)
 
     def __panel__(self):
-        controls = pn.FlexBox(self.method, self.parameter1, self.parameter2, self.metric, self.metric2, self.points,
+        controls = pn.FlexBox(self.method, self.model, self.parameter1, self.parameter2, self.metric, self.metric2, self.points,
                               self.samples, self.map_toggle, self.run_button, self.cancel_button, sizing_mode="stretch_width")
         progress = pn.Row(pn.pane.Markdown("**Progress**", margin=(12, 0, 0, 10)), self.progress, self.status,
                           sizing_mode="stretch_width")

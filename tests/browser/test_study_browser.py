@@ -183,7 +183,7 @@ def test_cancel_stops_a_20000_evaluation_monte_carlo(page: Page, server):
 
 
 def test_every_study_control(page: Page, server):
-    """Each method in turn, both parameter and both metric selects, grid points, samples, the map toggle,
+    """Each method in turn, each model, both parameter and both metric selects, grid points, samples, the map toggle,
     Run and Cancel: the page never errs, and every run ends with a message."""
     watch = PageWatch(page)
     open_dashboard(page, server.url)
@@ -206,6 +206,15 @@ def test_every_study_control(page: Page, server):
     run_and_wait(page)
     expect(page.locator(".study-status")).to_contain_text("grid points must be an integer in [2, 100]")
     type_number(page, "Grid points", 12)
+    # the Model menu: a friction (closure) and a nonlinear (time-domain) sweep, then back to linear
+    select(page, "Method").select_option("1-D sweep")
+    for label, model in (("Friction (Gaussian closure)", "friction"), ("Nonlinear (time domain)", "nonlinear")):
+        select(page, "Model").select_option(label)
+        wait_server_idle(page)
+        run_and_wait(page)
+        expect(page.locator(".study-status")).to_contain_text(f"Done: 24 evaluations (12 designs, 8dof and 9dof, {model} model)")
+    select(page, "Model").select_option("Linear")
+    wait_server_idle(page)
 
     select(page, "Method").select_option("Pareto")  # enables the samples and the second metric
     wait_server_idle(page)
