@@ -281,6 +281,44 @@ class Study:
             raise ValueError(f"unknown study field(s) {unknown}; known: {', '.join(sorted(known))}")
         return cls(parameters=tuple(params), **data)
 
+    def design_count(self) -> int:
+        """How many designs the method makes (without making them)."""
+        study = self.check()
+        dims = len(study.parameters)
+        if study.method == "grid":
+            return math.prod(p.n for p in study.parameters)
+        if study.method == "local":
+            return 1 + 2 * dims
+        if study.method == "sobol":
+            return study.samples * (dims + 2)
+        return study.samples
+
+    def design_rows(self, start: int, stop: int) -> pd.DataFrame:
+        """Designs ``start`` .. ``stop − 1`` of :meth:`designs`, made without the others.
+
+        A grid row is found from its index; a random design by advancing the
+        seed's generator (PCG64) past the rows before it, so a Dask worker
+        makes its own chunk and the table equals :meth:`designs` exactly.
+        """
+        study = self.check()
+        count = study.design_count()
+        if not 0 <= start <= stop <= count:
+            raise ValueError(f"design rows {start}..{stop} are outside the study's {count} designs")
+        params = study.parameters
+        names = [p.name for p in params]
+        if study.method == "grid":
+            index = np.unravel_index(np.arange(start, stop), [p.n for p in params])  # C order: meshgrid "ij", ravelled
+            table = {n: p.grid()[i] for n, p, i in zip(names, params, index)}
+        elif study.method in ("monte_carlo", "pareto"):
+            rng = np.random.default_rng(study.seed)
+            rng.bit_generator.advance(start * len(params))  # one 64-bit draw per uniform double
+            u = rng.random((stop - start, len(params)))
+            table = {n: p.from_unit(u[:, j]) for j, (n, p) in enumerate(zip(names, params))}
+        else:  # local and sobol studies are small: make them whole
+            return study.designs().iloc[start:stop]
+        frame = pd.DataFrame(table, index=pd.RangeIndex(start, stop, name="design"))
+        return frame
+
     def designs(self) -> pd.DataFrame:
         """The designs of the method, one row each (columns: the study parameters)."""
         study = self.check()

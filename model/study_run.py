@@ -228,7 +228,6 @@ def run_study(study: Study, *, client=None, scheduler: str | None = None, worker
         with no ``progress`` callback, Dask's progress bar is shown.
     """
     study = study.check()
-    designs = study.designs()
     if client is None and (scheduler is not None or workers is not None):
         from distributed import Client, LocalCluster
 
@@ -238,9 +237,10 @@ def run_study(study: Study, *, client=None, scheduler: str | None = None, worker
         with LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as own:
             return run_study(study, client=own, chunk_size=chunk_size, progress=progress, cancelled=cancelled, out=out)
     if out is not None:
-        results = _dataset_results(designs, study, out, chunk_size, client, progress, cancelled)
+        results = _dataset_results(study, out, chunk_size, client, progress, cancelled)
     else:
-        results = evaluate_designs(designs, study, chunk_size=chunk_size, client=client, progress=progress, cancelled=cancelled)
+        results = evaluate_designs(study.designs(), study, chunk_size=chunk_size, client=client, progress=progress,
+                                   cancelled=cancelled)
     if results.attrs.get("cancelled"):
         return StudyResult(study, results)
     from . import study_analysis as analysis
@@ -317,18 +317,18 @@ def write_results(result: StudyResult, path: str) -> None:
         raise ValueError(f"--out must end in .parquet or .csv; got {path!r}")
 
 
-def _dataset_results(designs, study, out, chunk_size, client, progress, cancelled) -> pd.DataFrame:
+def _dataset_results(study, out, chunk_size, client, progress, cancelled) -> pd.DataFrame:
     """Evaluate into the dataset ``out``; read back what the analysis of ``study`` needs."""
     from .study_store import evaluate_to_dataset, read_dataset
 
-    summary = evaluate_to_dataset(designs, study, out, chunk_size=chunk_size, client=client, progress=progress, cancelled=cancelled)
+    summary = evaluate_to_dataset(study, out, chunk_size=chunk_size, client=client, progress=progress, cancelled=cancelled)
     if study.method == "pareto":
         frame = summary.pop("front_candidates")
         frame = frame if frame is not None else pd.DataFrame(columns=["design", "variant", *study.metrics, "error"])
         frame = frame.sort_values(["variant", "design"], kind="stable", key=_variant_order(study)).reset_index(drop=True)
     else:
         summary.pop("front_candidates")
-        columns = [*study.metrics, "error"] if study.method == "monte_carlo" else None
+        columns = list(study.metrics) if study.method == "monte_carlo" else None
         written = summary["written"] + summary["skipped"]
         frame = read_dataset(out, columns) if written else pd.DataFrame(columns=["design", "variant", *study.metrics, "error"])
     frame.attrs.update(study=study.to_dict(), version=package_version(), cancelled=summary["cancelled"], dataset=summary)

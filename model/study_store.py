@@ -2,7 +2,8 @@
 
 ``run_study(study, out="runs/mc")`` evaluates the chunks with
 :func:`write_chunk`: the process that evaluates a chunk (a Dask worker, or
-this one) writes ``part-NNNNNN.parquet`` itself, first to a temporary name and
+this one) makes its designs (:meth:`model.Study.design_rows`) and writes
+``part-NNNNNN.parquet`` itself, first to a temporary name and
 then renamed, so a file that exists is complete.  The client gathers only each
 chunk's row and error counts and, for a Pareto study, the chunk's
 non-dominated rows; the analysis then reads back from the dataset just the
@@ -26,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from .metrics import METRICS
-from .study import Study, package_version
+from .study import MAX_DESIGNS, Study, package_version
 from .study_run import evaluate_chunk, map_chunks, pareto_front
 
 __all__ = ["SPEC_FILE", "write_chunk", "evaluate_to_dataset", "read_dataset"]
@@ -46,13 +47,15 @@ def _front_rows(frame: pd.DataFrame, study: Study) -> pd.DataFrame:
     return pd.concat(keep) if keep else frame.iloc[:0]
 
 
-def write_chunk(designs: pd.DataFrame, study: Study, index: int, out: str) -> dict:
-    """Evaluate one chunk and write it to ``out/part-<index>.parquet``; a chunk already written is skipped.
+def write_chunk(rows: tuple[int, int], study: Study, index: int, out: str) -> dict:
+    """Make designs ``rows`` (start, stop) of ``study``, evaluate them and write ``out/part-<index>.parquet``.
+
+    A chunk already written is skipped (not even its designs are made).
 
     Parameters
     ----------
-    designs : DataFrame
-        The chunk's designs (index ``design``).
+    rows : (int, int)
+        The chunk's first design and one past its last.
     study : Study
         Checked.
     index : int
@@ -71,7 +74,7 @@ def write_chunk(designs: pd.DataFrame, study: Study, index: int, out: str) -> di
         rows = pd.read_parquet(path, columns=["error"])["error"]
         return {"rows": len(rows), "errors": int((rows != "").sum()), "skipped": True,
                 "front": _front_rows(frame, study) if frame is not None else None}
-    frame = evaluate_chunk(designs, study).reset_index()
+    frame = evaluate_chunk(study.design_rows(*rows), study).reset_index()
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")  # "." : never read as part of the dataset
     frame.to_parquet(temporary, index=False)
     os.replace(temporary, path)  # atomic: a part file that exists is whole
@@ -94,9 +97,10 @@ def _claim(out: Path, study: Study, chunk_size: int) -> None:
     target.write_text(json.dumps({**spec, "version": package_version()}, indent=2))
 
 
-def evaluate_to_dataset(designs: pd.DataFrame, study: Study, out: str, *, chunk_size: int = 2000, client=None,
-                        progress=None, cancelled=None) -> dict:
-    """Evaluate ``designs`` chunk by chunk into the dataset ``out``, here or on a Dask ``client``.
+def evaluate_to_dataset(study: Study, out: str, *, chunk_size: int = 2000, client=None, progress=None, cancelled=None) -> dict:
+    """Evaluate the designs of ``study`` chunk by chunk into the dataset ``out``, here or on a Dask ``client``.
+
+    Each chunk's designs are made where it runs (:meth:`Study.design_rows`).
 
     Returns
     -------
@@ -107,7 +111,10 @@ def evaluate_to_dataset(designs: pd.DataFrame, study: Study, out: str, *, chunk_
     path = Path(out)
     path.mkdir(parents=True, exist_ok=True)
     _claim(path, study, chunk_size)
-    chunks = [designs.iloc[i : i + chunk_size] for i in range(0, len(designs), chunk_size)]
+    count = study.design_count()
+    if count > MAX_DESIGNS:
+        raise ValueError(f"the study has {count} designs; at most {MAX_DESIGNS} are allowed")
+    chunks = [(i, min(i + chunk_size, count)) for i in range(0, count, chunk_size)]
     task = functools.partial(write_chunk, out=str(path.resolve()))
     summaries, stopped = map_chunks(task, chunks, study, client=client, progress=progress, cancelled=cancelled, dask_bar=True)
     fronts = [s["front"] for s in summaries if s.get("front") is not None]
@@ -119,9 +126,20 @@ def evaluate_to_dataset(designs: pd.DataFrame, study: Study, out: str, *, chunk_
 
 
 def read_dataset(out: str, columns=None) -> pd.DataFrame:
-    """The table of a study directory (only ``columns``, if given), rows by variant then design."""
-    frame = pd.read_parquet(out, columns=None if columns is None else list(dict.fromkeys(["design", "variant", *columns])))
+    """The table of a study directory, rows by variant then design.
+
+    With ``columns`` only those (and ``design``, ``variant``) are read, and the
+    variant comes as a category: the compact read-back of an analysis.
+    """
+    if columns is None:
+        frame = pd.read_parquet(out)
+    else:
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(out, columns=list(dict.fromkeys(["design", "variant", *columns])))
+        frame = table.to_pandas(strings_to_categorical=True)
+        del table
     study = Study.from_dict(json.loads((Path(out) / SPEC_FILE).read_text())["study"])
     rank = {v: i for i, v in enumerate(study.variants)}
-    order = np.lexsort((frame["design"].to_numpy(), frame["variant"].map(rank).to_numpy()))
+    order = np.lexsort((frame["design"].to_numpy(), frame["variant"].map(rank).to_numpy(dtype=int)))
     return frame.iloc[order].reset_index(drop=True)

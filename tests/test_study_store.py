@@ -50,10 +50,38 @@ def test_the_analysis_reads_back_only_what_it_needs_and_agrees(tmp_path, method)
     memory = run_study(study, chunk_size=64)
     written = run_study(study, chunk_size=64, out=str(tmp_path))
     if method == "monte_carlo":
-        assert set(written.results.columns) == {"design", "variant", "a_w", "road_stress", "error"}
+        assert set(written.results.columns) == {"design", "variant", "a_w", "road_stress"}
         pd.testing.assert_frame_equal(written.summary, memory.summary)
     else:  # the front from the chunks' own fronts is the front of the whole table
         key = ["variant", "design"]
         pd.testing.assert_frame_equal(written.front.sort_values(key).reset_index(drop=True)[memory.front.columns],
                                       memory.front.sort_values(key).reset_index(drop=True), check_dtype=False)
         assert len(written.results) < len(memory.results)
+
+
+@pytest.mark.parametrize("study", [
+    Study([StudyParameter("l_Ls", n=7), StudyParameter("c_piv", n=5), StudyParameter("k_Ls", n=3)]),
+    Study([StudyParameter("k_Ls"), StudyParameter("c_piv"), StudyParameter("m_ch")], method="monte_carlo", samples=500, seed=4),
+    Study([StudyParameter("k_Ls"), StudyParameter("c_piv")], method="pareto", samples=300, metrics=("a_w", "road_stress")),
+    Study([StudyParameter("k_Ls"), StudyParameter("c_piv")], method="sobol", samples=64),
+    Study([StudyParameter("k_Ls"), StudyParameter("c_piv")], method="local"),
+], ids=lambda s: s.method)
+def test_design_rows_are_the_rows_of_the_whole_table(study):
+    full = study.designs()
+    assert study.design_count() == len(full)
+    parts = pd.concat([study.design_rows(a, min(a + 37, len(full))) for a in range(0, len(full), 37)])
+    pd.testing.assert_frame_equal(parts, full, check_index_type=False)
+    with pytest.raises(ValueError, match="outside the study's"):
+        study.design_rows(0, len(full) + 1)
+
+
+def test_a_dataset_run_never_makes_the_whole_design_table(tmp_path, monkeypatch):
+    study = Study([StudyParameter("k_Ls"), StudyParameter("c_piv")], method="monte_carlo", samples=90, metrics=("a_w",))
+    expected = run_study(study, chunk_size=30).summary
+
+    def refuse(self):
+        raise AssertionError("the client made the whole design table")
+
+    monkeypatch.setattr(Study, "designs", refuse)
+    done = run_study(study, chunk_size=30, out=str(tmp_path))
+    pd.testing.assert_frame_equal(done.summary, expected)

@@ -124,17 +124,6 @@ def design_values(values: dict) -> dict:
     return {**values, "l_Ls": 0.5 * (values["s_3"] - values["s_2"])}
 
 
-def design_count(kind: str, parameters, samples: int) -> int:
-    """How many designs a study of ``kind`` has (without making them)."""
-    if kind in ("sweep", "map"):
-        return math.prod(p.n for p in parameters)
-    if kind == "local":
-        return 1 + 2 * len(parameters)
-    if kind == "sobol":
-        return samples * (len(parameters) + 2)
-    return samples
-
-
 @dataclass(frozen=True)
 class StudyRequest:
     """A checked study of the tab (variants A, B), its designs, and the parts of them each lane evaluates.
@@ -373,7 +362,7 @@ class StudyView(TabView):
         study = Study(parameters=parameters, method=STUDY_METHOD[kind], variants=variants, metrics=metrics,
                       road_class=s.road_class, speed=float(s.speed), base=dict(s.values), samples=samples, seed=1,
                       model=model, **(NONLINEAR_RUNS if model == "nonlinear" else {})).check()
-        count, limit = design_count(kind, parameters, samples), MODEL_LIMITS[model]
+        count, limit = study.design_count(), MODEL_LIMITS[model]
         if count * len(unique) > limit:
             raise ValueError(f"this study needs {count * len(unique):,} evaluations ({count:,} designs × {len(unique)} "
                              f"variant{'s' if len(unique) > 1 else ''}); a session may run at most {limit:,} with the "
