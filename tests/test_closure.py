@@ -186,3 +186,14 @@ def test_friction_v_max_is_the_speed_search_of_one_closure_per_speed():
         expected = max_safe_speed(np.array(speeds), np.array([r.a_w for r in each]), np.array([1 - 3 * r.dlc.max() for r in each]), 0.63)
         assert found["v_max"][d] == pytest.approx(expected.speed, rel=1e-9)
         assert found["v_max"][d] != pytest.approx(linear["v_max"][d], rel=1e-3)  # friction moves the limit
+
+
+def test_friction_damps_a_mode_the_linear_model_leaves_undamped():
+    # no beam damping at all: the linear walk is undamped and its random-road variance infinite
+    undamped = dict(c_piv=0.0, c_Ls=0.0, c_t2=0.0, c_t3=0.0, F_f=0.0)
+    with pytest.raises(ValueError, match="undamped"):
+        random_road_response(build_model(TruckParameters(**undamped, T_piv=0.0), "9dof"), "C", 10.0)
+    with pytest.raises(ValueError, match="with friction keeps an undamped mode"):
+        random_road_response(build_model(TruckParameters(**undamped, T_piv=0.0), "9dof"), "C", 10.0, friction=True)
+    damped = random_road_response(build_model(TruckParameters(**undamped, T_piv=100.0), "9dof"), "C", 10.0, friction=True)
+    assert np.isfinite(damped.tire_rms).all() and damped.friction.c_e[2] > 0  # the pivot's friction alone damps it
