@@ -31,7 +31,7 @@ from .batch import DesignBatch
 from .modal import UNDAMPED_ZETA
 from .roughness import ISO8608_GD_N0, N0, WAVINESS
 from .roughness import road_class as canonical_class
-from .spectral import CORE_OUTPUTS, pole_grid
+from .spectral import CORE_OUTPUTS, pole_grid, tire_corners
 from .weighting import _analog_sections
 
 __all__ = ["BatchSpectra", "batch_road_sigma"]
@@ -127,8 +127,7 @@ def batch_road_sigma(
     names = base + list(differences)
     eig = batch.eigen
     f_lo, f_hi = v[0] * n_min, v[-1] * n_max
-    tires = batch.matrices.tires
-    corners = np.max([k / (2 * np.pi * np.where(c > 0, c, np.inf)) for _, k, c in tires], axis=0)
+    corners = tire_corners(batch.matrices)
     lam = eig.values
     f_osc = np.where(lam.imag > 1e-9, lam.imag / (2 * np.pi), np.nan)
     undamped = (-lam.real < UNDAMPED_ZETA * np.abs(lam)) & (f_osc >= f_lo) & (f_osc <= f_hi)

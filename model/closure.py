@@ -40,7 +40,7 @@ import numpy as np
 
 from ._blas import single_blas_thread
 from ._closure_kernel import closure_statistics
-from .spectral import pole_grid
+from .spectral import pole_grid, tire_corners
 from .system import OutputSet, eigen_decomposition
 
 __all__ = [
@@ -109,14 +109,6 @@ class FrictionClosure:
     def damping(self) -> np.ndarray:
         """Low-frequency (sliding) damper rate c_e/|k_e| of each element, N·s/m (N·m·s/rad)."""
         return self.c_e / np.abs(self.k_e)
-
-    def as_dict(self, design: int = 0) -> dict:
-        """One design's {element: {c_e, k_e, damping, rate_rms, force_rms}} and its iteration count."""
-        rows = {
-            name: {key: float(getattr(self, key)[design, j]) for key in ("c_e", "k_e", "damping", "rate_rms", "force_rms")}
-            for j, name in enumerate(self.elements)
-        }
-        return {"elements": rows, "iterations": int(self.iterations[design])}
 
     def design(self, index: int) -> EquivalentFriction:
         """The closure of one design; FrictionClosureError if it did not converge."""
@@ -303,12 +295,6 @@ def _grids_and_weights(eigen, corners, road_class, speed, n_lo, n_hi, n_points):
             np.array([np.concatenate([w, np.zeros(p)]) for w, p in zip(weights, pad)]))
 
 
-def tire_corners(matrices, n_designs: int) -> np.ndarray:
-    """Highest tire-damping corner k_t/(2π c_t) of each design, Hz (0 without tire damping), (N,)."""
-    corners = [np.asarray(k, float) / (2 * np.pi * np.where(np.asarray(c, float) > 0, c, np.inf)) for _, k, c in matrices.tires]
-    return np.broadcast_to(np.max(corners, axis=0), (n_designs,))
-
-
 @single_blas_thread
 def solve_closure(system, road_class: str, speed: float, n_lo: float, n_hi: float, n_points: int) -> FrictionClosure:
     """The Gaussian closure of every friction element of every design, on one random road at one speed.
@@ -339,11 +325,12 @@ def solve_closure(system, road_class: str, speed: float, n_lo: float, n_hi: floa
     names, R, force, transition = friction_elements(matrices, n_designs)
     positions = np.column_stack([np.zeros(n_designs), *(np.broadcast_to(system.values[k], (n_designs,)) for k in ("s_2", "s_3"))])
     B_f = _friction_input(M, R)
-    corners = tire_corners(matrices, n_designs)
+    corners = np.broadcast_to(tire_corners(matrices), (n_designs,))
     parts = []
     for lo in range(0, n_designs, _CHUNK):
         sl = slice(lo, min(lo + _CHUNK, n_designs))
-        sub = _EigenSlice(eigen, sl)
+        sub = _Batched(eigen.values[sl], eigen.vectors[sl], None if eigen.modal_inputs is None else eigen.modal_inputs[sl],
+                       eigen.defective[sl])
         grids, weights = _grids_and_weights(sub, corners[sl], road_class, speed, n_lo, n_hi, n_points)
         d0, P = _pieces(sub, A[sl], B[sl], B_f[sl], R[sl], grids, positions[sl], speed)
         parts.append(_fixed_point(2 * np.pi * grids, weights, P, d0, force[sl], transition[sl], names))
@@ -353,31 +340,9 @@ def solve_closure(system, road_class: str, speed: float, n_lo: float, n_hi: floa
 
 
 @dataclass(frozen=True)
-class _EigenSlice:
-    """Some designs of a batched eigen-decomposition."""
-
-    full: object
-    sl: slice
-
-    @property
-    def values(self):
-        return self.full.values[self.sl]
-
-    @property
-    def vectors(self):
-        return self.full.vectors[self.sl]
-
-    @property
-    def modal_inputs(self):
-        return None if self.full.modal_inputs is None else self.full.modal_inputs[self.sl]
-
-    @property
-    def defective(self):
-        return self.full.defective[self.sl]
-
-
-@dataclass(frozen=True)
 class _Batched:
+    """An eigen-decomposition with a leading design axis."""
+
     values: np.ndarray
     vectors: np.ndarray
     modal_inputs: np.ndarray | None
@@ -534,7 +499,7 @@ def friction_road_spectra(model, road_class: str, speed: float, n_lo: float, n_h
         H = _modal_transfer(eig, system.A[0], system.B[0], C, D, E, 2j * np.pi * np.asarray(f, float))
         return with_derived_channels(H, f, names)
 
-    f = pole_grid(lam, float(tire_corners(model.matrices, 1)[0]), f_lo, f_hi, n_points)
+    f = pole_grid(lam, float(tire_corners(model.matrices)), f_lo, f_hi, n_points)
     H, channels = transfer_at(f)
     v = np.array([speed])
     var, Hc, Gu = band_variance(f, H, axle_positions(model.values), v, road_class, n_lo, n_hi, channels)

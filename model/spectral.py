@@ -47,6 +47,7 @@ __all__ = [
     "random_road_spectra",
     "integration_grid",
     "pole_grid",
+    "tire_corners",
     "trapezoid_weights",
     "temporal_psd",
     "combined_response",
@@ -96,8 +97,12 @@ def integration_grid(model, f_lo: float, f_hi: float, n_points: int) -> np.ndarr
         cap (250 Hz, or 5x the highest mode or tire corner) when the band
         reaches further; a point at 0.8·f_top is included for the tail fit.
     """
-    corners = [k / (2 * np.pi * c) for _, k, c in model.matrices.tires if c > 0]
-    return pole_grid(model.eigen.values, max(corners, default=0.0), f_lo, f_hi, n_points)
+    return pole_grid(model.eigen.values, float(tire_corners(model.matrices)), f_lo, f_hi, n_points)
+
+
+def tire_corners(matrices) -> np.ndarray | float:
+    """Highest tire-damping corner k_t/(2π c_t), Hz (0 without tire damping): of one model, or (N,) of a batch."""
+    return np.max([np.asarray(k, float) / (2 * np.pi * np.where(np.asarray(c, float) > 0, c, np.inf)) for _, k, c in matrices.tires], axis=0)
 
 
 @functools.lru_cache(maxsize=64)
