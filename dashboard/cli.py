@@ -5,7 +5,8 @@ runs ``panel serve`` on the installed ``dashboard/app.py`` with what ``make run`
 an exports directory served beside it (:mod:`dashboard.exports`) and the websocket
 origins of the address.  ``--no-speedups`` sets ``TANDEM_RIDE_SPEEDUPS=0``
 (:mod:`dashboard.speedups`).  Any other option goes to ``panel serve`` as it is
-(``--unused-session-lifetime 30000``, ``--warm``).
+(``--unused-session-lifetime 30000``, ``--warm``).  On POSIX the process becomes
+``panel serve`` (``os.execve``), so stopping it stops the server.
 """
 
 from __future__ import annotations
@@ -63,7 +64,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         env[speedups.ENV] = "0"
     print(f"Serving the dashboard at http://{args.address if args.address != '0.0.0.0' else '127.0.0.1'}:{args.port}/app",
           flush=True)
-    try:
+    if os.name == "posix":  # become panel serve: a signal to this process (a service manager's SIGTERM) reaches the server
+        sys.stdout.flush()
+        os.execve(command[0], command, env)
+    try:  # elsewhere exec starts a new process and returns at once: wait for the server instead
         return subprocess.call(command, env=env)
     except KeyboardInterrupt:
         return 0
