@@ -40,6 +40,7 @@ import numpy as np
 
 from ._blas import single_blas_thread
 from ._closure_kernel import closure_statistics
+from .frequency import state_transfer
 from .spectral import pole_grid, tire_corners
 from .system import OutputSet, eigen_decomposition
 
@@ -262,16 +263,9 @@ def _pieces(eigen, A, B, B_f, R, grids, positions, speed):
     d0 = np.zeros((n_designs, 3, L), complex)
     P = np.zeros((n_designs, 3, 3, L), complex)
     for d in range(n_designs):
-        if eigen.defective[d]:  # a Jordan block: solve (sI − A) X = [B, B_f] at every s
-            n2 = A.shape[-1]
-            inputs = np.concatenate([B[d], B_f[d]], axis=1)
-            X = np.linalg.solve(s[d][:, None, None] * np.eye(n2) - A[d], np.broadcast_to(inputs, (L,) + inputs.shape))
-            T = np.einsum("jn,fnr->jrf", C_d[d], X)
-        else:
-            V = eigen.vectors[d]
-            MI = np.concatenate([eigen.modal_inputs[d], np.linalg.solve(V, B_f[d].astype(complex))], axis=1)
-            g = 1.0 / (s[d][None, :] - eigen.values[d][:, None])  # (K, L)
-            T = np.einsum("jn,nf,nr->jrf", C_d[d] @ V, g, MI, optimize=True)
+        one = _Batched(eigen.values[d], eigen.vectors[d], None, bool(eigen.defective[d]))
+        modal = None if one.defective else np.concatenate([eigen.modal_inputs[d], np.linalg.solve(one.vectors, B_f[d].astype(complex))], axis=1)
+        T = state_transfer(one, A[d], np.concatenate([B[d], B_f[d]], axis=1), C_d[d], s[d], modal).transpose(1, 2, 0)
         d0[d, :m] = np.einsum("jrf,fr->jf", T[:, :3], phase[d])
         P[d, :m, :m] = T[:, 3:]
     return d0, P
@@ -341,7 +335,7 @@ def solve_closure(system, road_class: str, speed: float, n_lo: float, n_hi: floa
 
 @dataclass(frozen=True)
 class _Batched:
-    """An eigen-decomposition with a leading design axis."""
+    """The arrays of an eigen-decomposition: of one design, or with a leading design axis."""
 
     values: np.ndarray
     vectors: np.ndarray
@@ -443,17 +437,6 @@ class _OneDesign:
         return np.array([[0.0, self.model.values["s_2"], self.model.values["s_3"]]])
 
 
-def _modal_transfer(eig, A, B, C, D, E, s):
-    """C (sI − A)⁻¹ B + D + s E of one design at every s, (n_s, n_out, 3)."""
-    if not eig.defective:
-        H = np.einsum("on,fn,nr->for", C @ eig.vectors, 1.0 / (s[:, None] - eig.values[None, :]), eig.modal_inputs, optimize=True)
-    else:
-        n = A.shape[-1]
-        X = np.linalg.solve(s[:, None, None] * np.eye(n) - A, np.broadcast_to(B, (s.size,) + B.shape))
-        H = np.einsum("on,fnr->for", C, X)
-    return H + D[None] + s[:, None, None] * E[None]
-
-
 def friction_road_spectra(model, road_class: str, speed: float, n_lo: float, n_hi: float, n_points: int, names):
     """:func:`model.spectral.random_road_spectra` of one model with its friction linearized by the closure.
 
@@ -496,7 +479,8 @@ def friction_road_spectra(model, road_class: str, speed: float, n_lo: float, n_h
     C, D, E = out.C[0][idx], out.D[0][idx], out.E[0][idx]
 
     def transfer_at(f):
-        H = _modal_transfer(eig, system.A[0], system.B[0], C, D, E, 2j * np.pi * np.asarray(f, float))
+        s = 2j * np.pi * np.asarray(f, float)
+        H = state_transfer(eig, system.A[0], system.B[0], C, s) + D[None] + s[:, None, None] * E[None]
         return with_derived_channels(H, f, names)
 
     f = pole_grid(lam, float(tire_corners(model.matrices)), f_lo, f_hi, n_points)

@@ -24,7 +24,7 @@ import numpy as np
 from . import _checks
 from ._blas import single_blas_thread
 
-__all__ = ["FrequencyResponse", "frequency_response", "transfer", "delayed_sum", "axle_delays"]
+__all__ = ["FrequencyResponse", "frequency_response", "transfer", "state_transfer", "delayed_sum", "axle_delays"]
 
 
 def axle_delays(model, speed: float) -> np.ndarray:
@@ -109,16 +109,30 @@ def transfer(model, s, outputs: Sequence[str]) -> np.ndarray:
     s = np.atleast_1d(np.asarray(s, dtype=complex))
     out = model.outputs
     idx = out.index(outputs)
-    Cy, Dy, Ey = out.C[idx], out.D[idx], out.E[idx]
-    eig = model.eigen
-    if not eig.defective:
-        # H(s) = (C_y V) · diag(1/(s − λ)) · (V⁻¹ B)
-        H = np.einsum("on,fn,nr->for", Cy @ eig.vectors, 1.0 / (s[:, None] - eig.values[None, :]), eig.modal_inputs, optimize=True)
-    else:  # V is not invertible (Jordan block): solve (sI − A) X = B at every s
-        n = model.n_states
-        X = np.linalg.solve(s[:, None, None] * np.eye(n) - model.A, np.broadcast_to(model.B, (s.size, n, 3)))
-        H = np.einsum("on,fnr->for", Cy, X)
-    return H + Dy[None] + s[:, None, None] * Ey[None]
+    H = state_transfer(model.eigen, model.A, model.B, out.C[idx], s)
+    return H + out.D[idx][None] + s[:, None, None] * out.E[idx][None]
+
+
+def state_transfer(eigen, A: np.ndarray, B: np.ndarray, C: np.ndarray, s: np.ndarray, modal_inputs=None) -> np.ndarray:
+    """C (sI − A)⁻¹ B at every s, (n_s, n_out, n_in): the strictly proper part of any state-space model.
+
+    Parameters
+    ----------
+    eigen : EigenDecomposition (or one design's values, vectors, defective)
+        Of A.
+    A, B, C : ndarray
+        State, input and output matrices of one model.
+    s : ndarray (n_s,), complex
+    modal_inputs : ndarray, optional
+        V⁻¹B, when B is not the one ``eigen.modal_inputs`` was made of.
+    """
+    if not eigen.defective:
+        # (C V) · diag(1/(s − λ)) · (V⁻¹ B)
+        inputs = eigen.modal_inputs if modal_inputs is None else modal_inputs
+        return np.einsum("on,fn,nr->for", C @ eigen.vectors, 1.0 / (s[:, None] - eigen.values[None, :]), inputs, optimize=True)
+    # V is not invertible (Jordan block): solve (sI − A) X = B at every s
+    X = np.linalg.solve(s[:, None, None] * np.eye(A.shape[-1]) - A, np.broadcast_to(B, (s.size,) + B.shape))
+    return np.einsum("on,fnr->for", C, X)
 
 
 def delayed_sum(H: np.ndarray, s: np.ndarray, delays: np.ndarray) -> np.ndarray:
