@@ -82,6 +82,7 @@ __all__ = [
     "bump_metrics",
     "design_metrics",
     "modal_metrics",
+    "tire_load_metrics",
 ]
 
 #: How :func:`design_metrics` evaluates the random-road metrics: the linear model, or with friction by Gaussian closure.
@@ -312,21 +313,38 @@ def _road_metrics(batch, cls, speed, n_min, n_max, n_points, duration_h, out, er
     with np.errstate(divide="ignore", invalid="ignore"):
         p_stop = ndtr(-gap_c / travel) + ndtr(-gap_r / travel)
     out["stop_probability"] = np.where(np.isnan(travel).any(axis=1), np.nan, np.nan_to_num(p_stop, nan=0.0).max(axis=1))
-    S = batch.static_tire_loads
     sigma = np.column_stack([rms[f"F_t{i}"] for i in (1, 2, 3)])
+    S = batch.static_tire_loads
     dlc = sigma / S
-    for i in range(3):
-        out[f"dlc{i + 1}"] = dlc[:, i]
-    out["dlc_max"] = dlc.max(axis=1)
+    # Gaussian dynamic loads: E[(F/S)⁴] = 1 + 6·DLC² + 3·DLC⁴, r.m.s. total load √(S² + σ²)
+    out.update(tire_load_metrics(S, dlc, 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4, np.sqrt(S**2 + sigma**2)))
+
+
+def tire_load_metrics(S: np.ndarray, dlc: np.ndarray, phi: np.ndarray, total_rms: np.ndarray) -> dict[str, np.ndarray]:
+    """The tire-load and road metrics of :data:`METRICS` from each axle's loads, (N, 3) arrays → (N,) each.
+
+    Parameters
+    ----------
+    S : ndarray (N, 3)
+        Static tire loads, N.
+    dlc : ndarray (N, 3)
+        Dynamic load coefficients σ_i/S_i.
+    phi : ndarray (N, 3)
+        Fourth-power factors E[(F_i/S_i)⁴] (from the Gaussian formula, or measured).
+    total_rms : ndarray (N, 3)
+        r.m.s. of the total tire loads, N.
+    """
     mean_rear = 0.5 * (S[:, 1] + S[:, 2])
-    out["lsc_static"] = np.maximum(S[:, 1], S[:, 2]) / mean_rear
-    total_rms = np.sqrt(S**2 + sigma**2)
-    out["lsc_dynamic"] = np.maximum(total_rms[:, 1], total_rms[:, 2]) / (0.5 * (total_rms[:, 1] + total_rms[:, 2]))
-    phi = 1.0 + 6.0 * dlc**2 + 3.0 * dlc**4
-    out["phi_max"] = phi.max(axis=1)
-    out["road_stress"] = np.sum(S**4 * phi, axis=1) / np.sum(S**4, axis=1)
-    out["rear_wear"] = (S[:, 1] ** 4 * phi[:, 1] + S[:, 2] ** 4 * phi[:, 2]) / (2.0 * mean_rear**4)
-    out["liftoff_margin"] = (1.0 - 3.0 * dlc).min(axis=1)
+    return {
+        **{f"dlc{i + 1}": dlc[:, i] for i in range(3)},
+        "dlc_max": dlc.max(axis=1),
+        "lsc_static": np.maximum(S[:, 1], S[:, 2]) / mean_rear,
+        "lsc_dynamic": np.maximum(total_rms[:, 1], total_rms[:, 2]) / (0.5 * (total_rms[:, 1] + total_rms[:, 2])),
+        "phi_max": phi.max(axis=1),
+        "road_stress": np.sum(S**4 * phi, axis=1) / np.sum(S**4, axis=1),
+        "rear_wear": (S[:, 1] ** 4 * phi[:, 1] + S[:, 2] ** 4 * phi[:, 2]) / (2.0 * mean_rear**4),
+        "liftoff_margin": (1.0 - 3.0 * dlc).min(axis=1),
+    }
 
 
 def _speed_limit(batch, cls, speeds, n_min, n_max, n_points, threshold, friction=False) -> np.ndarray:

@@ -33,7 +33,7 @@ import numpy as np
 from .batch import DesignBatch, design_values
 from .comfort import ride_comfort
 from .loads import static_axle_loads
-from .metrics import DEFAULT_BUMP, METRIC_GROUPS, design_metrics, metric_names
+from .metrics import DEFAULT_BUMP, METRIC_GROUPS, design_metrics, metric_names, tire_load_metrics
 from .nonlinear import simulate_nonlinear
 from .road import RandomRoad, axle_positions, time_grid
 from .roughness import ISO8608_N_MAX, ISO8608_N_MIN
@@ -80,9 +80,7 @@ def _measured(model, road_class, speed, n_min, n_max, seeds, duration_s, duratio
     measured_s = samples * NONLINEAR_DT
     exposure_s = duration_h * 3600.0
     dlc = np.sqrt(load2 / samples) / static
-    phi = load4 / samples
-    total_rms = np.sqrt(total2 / samples)
-    mean_rear = 0.5 * (static[1] + static[2])
+    loads = tire_load_metrics(static[None], dlc[None], (load4 / samples)[None], np.sqrt(total2 / samples)[None])
     return {
         "a_w": float(np.sqrt(sums["a_w2"] / measured_s)),
         "a_wf": float(np.sqrt(sums["msdv2"] / measured_s)),
@@ -91,14 +89,7 @@ def _measured(model, road_class, speed, n_min, n_max, seeds, duration_s, duratio
         "pitch_rms": float(np.sqrt(sums["th2"] / samples)),
         "travel_rms": float(np.sqrt(travel2 / samples).max()),
         "stop_probability": float((stop_time / samples).max()),
-        **{f"dlc{i + 1}": float(dlc[i]) for i in range(3)},
-        "dlc_max": float(dlc.max()),
-        "lsc_static": float(max(static[1], static[2]) / mean_rear),
-        "lsc_dynamic": float(max(total_rms[1], total_rms[2]) / (0.5 * (total_rms[1] + total_rms[2]))),
-        "phi_max": float(phi.max()),
-        "road_stress": float(np.sum(static**4 * phi) / np.sum(static**4)),
-        "rear_wear": float((static[1] ** 4 * phi[1] + static[2] ** 4 * phi[2]) / (2.0 * mean_rear**4)),
-        "liftoff_margin": float((1.0 - 3.0 * dlc).min()),
+        **{name: float(value[0]) for name, value in loads.items()},
     }
 
 
