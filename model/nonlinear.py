@@ -26,9 +26,13 @@ from .system import TruckModel
 
 __all__ = ["simulate_nonlinear", "NonlinearResult", "nonlinear_output_names", "N_SUBSTEPS"]
 
-#: Sub-steps of a step with an event: a stop engaging or releasing, a tire lifting off or
-#: landing, a friction reversal, or a force bending sharply.
-N_SUBSTEPS = 16
+#: Sub-steps of a step with an impact: a stop engaging or releasing, a tire lifting off or
+#: landing, or their force bending sharply.
+N_SUBSTEPS = 32
+#: Sub-steps of a step with a friction reversal, or a friction force bending sharply.
+N_REVERSAL_SUBSTEPS = 4
+# the kernel's levels: the step, and its sub-steps at a reversal (REVERSAL) and an impact (IMPACT)
+LEVEL_PARTS = (1, N_REVERSAL_SUBSTEPS, N_SUBSTEPS)
 
 _KIND = {"friction": FRICTION, "stop": STOP, "contact": CONTACT}
 _FLAG = {"friction": "friction", "stop": "bump_stops", "contact": "lift_off"}
@@ -101,7 +105,8 @@ class NonlinearResult(SimulationResult):
         n = model.n_dof
         R = np.array([e.row for e in elements]).reshape(len(elements), n)
         # nonlinear forces enter the accelerations: q̈ gains −M⁻¹Rᵀ f
-        self._acceleration_gain = {f"a_{dof}": -(np.linalg.solve(model.M, R.T))[i] for i, dof in enumerate(model.dofs)}
+        gain = -np.linalg.solve(model.M, R.T)
+        self._acceleration_gain = {f"a_{dof}": gain[i] for i, dof in enumerate(model.dofs)}
 
     def element_motion(self, output: str) -> tuple[np.ndarray, np.ndarray]:
         """Deflection J·q and rate J·q̇ of the nonlinear element named ``output`` ('G_f2', 'T_piv', 'F_bs1'...).
@@ -198,23 +203,30 @@ def _steppers(model: TruckModel, R: np.ndarray, dt: float) -> dict[str, np.ndarr
     """The kernel's matrices for the step and the sub-step (stacked), in the real
     modal coordinates of the linear part when it has them."""
     n, nd = model.n_states, model.n_dof
-    levels = (_first_order_hold(model, R, dt), _first_order_hold(model, R, dt / N_SUBSTEPS))
+    levels = [_first_order_hold(model, R, dt / parts) for parts in LEVEL_PARTS]
     W, Vt, to_state_T = np.eye(n), np.eye(n), None
-    rot = np.zeros((2, 2, 0))
+    rot = np.zeros((len(levels), 2, 0))
     modal = _modal_form(*levels[0][:3])
     if modal is not None:
         m = modal.a.size
         W_m, Vt_m = modal.to_modal, modal.to_state_T.T
-        Z = W_m @ levels[1][0] @ Vt_m  # the sub-step shares the eigenvectors: block-diagonal too
-        a_h, b_h = np.diag(Z[:m, :m]), np.diag(Z[m:, :m])
-        block = np.block([[np.diag(a_h), -np.diag(b_h)], [np.diag(b_h), np.diag(a_h)]])
-        if np.abs(Z - block).max() <= 1e-9 * np.abs(Z).max():
+        rotations = [[modal.a, modal.b]]
+        for level in levels[1:]:
+            Z = W_m @ level[0] @ Vt_m  # a sub-step shares the eigenvectors: block-diagonal too
+            a_h, b_h = np.diag(Z[:m, :m]), np.diag(Z[m:, :m])
+            block = np.block([[np.diag(a_h), -np.diag(b_h)], [np.diag(b_h), np.diag(a_h)]])
+            if np.abs(Z - block).max() > 1e-9 * np.abs(Z).max():
+                break
+            rotations.append([a_h, b_h])
+        else:
             W, Vt, to_state_T = W_m, Vt_m, modal.to_state_T
-            rot = np.array([[modal.a, modal.b], [a_h, b_h]])
+            rot = np.array(rotations)
     Phi, G0, G1, H0, H1, H2 = (np.array(a) for a in zip(*(_in_coordinates(lv, W, Vt) for lv in levels)))
     Sp, Sv = R @ Vt[:nd], R @ Vt[nd:]
+    T = (0, 2, 1)  # the kernel takes a contiguous row per input
     out = dict(
-        rot=rot, Phi=Phi if rot.shape[2] == 0 else np.zeros((2, 0, 0)), G0=G0, G1=G1, H0=H0, H1=H1, H2=H2,
+        rot=rot, Phi=Phi if rot.shape[2] == 0 else np.zeros((len(levels), 0, 0)),
+        G0=G0.transpose(T), G1=G1.transpose(T), H0=H0.transpose(T), H1=H1.transpose(T), H2=H2.transpose(T),
         Sp=Sp, Sv=Sv, Su=R @ model.Minv_C_u,
         Pp=np.einsum("ci,lif->lcf", Sp, H1), Pv=np.einsum("ci,lif->lcf", Sv, H1),
         Qp=np.einsum("ci,lif->lcf", Sp, H2), Qv=np.einsum("ci,lif->lcf", Sv, H2),
@@ -225,11 +237,25 @@ def _steppers(model: TruckModel, R: np.ndarray, dt: float) -> dict[str, np.ndarr
 
 
 def _cached_steppers(model: TruckModel, elements: tuple[NonlinearRow, ...], dt: float):
+    """The kernel's matrices and element arrays (kind, par, road, static), cached on the model."""
     key = ("nonlinear", float(dt), tuple(e.output for e in elements))
     cache = model._discrete_cache
     if key not in cache:
         R = np.array([e.row for e in elements]).reshape(len(elements), model.n_dof)
-        cache[key] = _steppers(model, R, dt)
+        mats = _steppers(model, R, dt)
+        static = static_axle_loads(model).forces
+        par = np.zeros((len(elements), 4))
+        for j, e in enumerate(elements):
+            par[j, : len(e.values)] = e.values
+            if e.kind == "friction" and e.values[0] != 0.0:  # the kernel's derived columns: 1/β, β/(2F)
+                par[j, 2:] = 1.0 / e.values[1], e.values[1] / (2.0 * e.values[0])
+        mats.update(
+            static=static, par=par,
+            kind=np.array([_KIND[e.kind] for e in elements], dtype=np.int64),
+            road=np.array([e.road for e in elements], dtype=np.int64),
+            element_static=np.array([static[e.road] if e.kind == "contact" else 0.0 for e in elements]),
+        )
+        cache[key] = mats
     return cache[key]
 
 
@@ -279,24 +305,17 @@ def simulate_nonlinear(
     x0 = np.zeros(n) if x0 is None else _checks.array(x0, "x0", shape=(n,))
     flags = {"friction": bool(friction), "bump_stops": bool(bump_stops), "lift_off": bool(lift_off)}
     elements = tuple(e for e in model.matrices.nonlinear if flags[_FLAG[e.kind]])
-    static = static_axle_loads(model).forces
     mats = _cached_steppers(model, elements, dt)
-    nc = len(elements)
-    kind = np.array([_KIND[e.kind] for e in elements], dtype=np.int64)
-    par = np.zeros((nc, 3))
-    for j, e in enumerate(elements):
-        par[j, : len(e.values)] = e.values
-    road = np.array([e.road for e in elements], dtype=np.int64)
-    element_static = np.array([static[e.road] if e.kind == "contact" else 0.0 for e in elements])
+    nc, static = len(elements), mats["static"]
     R, nd = mats["R"], model.n_dof
     s0, v0 = R @ x0[:nd], R @ (x0[nd:] + model.Minv_C_u @ u[0])
     z_out = np.empty((t.size, n))
     f_out = np.empty((t.size, nc))
-    e_out = np.empty((t.size, nc))
+    e_out = np.zeros((t.size, nc))
     substeps, _ = nonlinear_recursion(
-        u, dt, N_SUBSTEPS, mats["W"] @ x0, s0, v0,
+        u, dt, np.array(LEVEL_PARTS, dtype=np.int64), mats["W"] @ x0, s0, v0,
         *(mats[k] for k in ("rot", "Phi", "G0", "G1", "H0", "H1", "H2", "Sp", "Sv", "Su", "Pp", "Pv", "Qp", "Qv")),
-        kind, par, road, element_static, z_out, f_out, e_out,
+        *(mats[k] for k in ("kind", "par", "road", "element_static")), z_out, f_out, e_out,
     )
     if not (np.isfinite(z_out[-1]).all() and np.isfinite(f_out).all()):
         raise ValueError(f"the nonlinear solution did not stay finite with dt = {dt:g} s; use a shorter time step (e.g. 1e-3 s)")

@@ -328,10 +328,8 @@ def _scenario(name, m):
     if name == "bump-15":  # 0.25 m at 15 m/s: tires leave the road, stops engage hard
         t = time_grid(4.0, 1e-3)  # axle 3 is past the bump at 1.4 s; 2.6 s of landings and settling
         return t, Bump(0.25, 0.5, 0.5, 15.0).inputs(t, 15.0, pos)
-    if name == "iso-D":  # ISO class D at 15 m/s
-        # at 0.5 ms: at 1 ms every output is within 1.1e-3 of its peak but the pivot friction
-        # torque, 3.7e-3 (its 1 mrad transition makes a stiff pre-sliding mode of the light beam)
-        t = time_grid(20.0, 5e-4)
+    if name == "iso-D":  # ISO class D at 15 m/s: the rear tires hop, the pivot reverses every 50-100 ms
+        t = time_grid(20.0, 1e-3)
         return t, RandomRoad("D", seed=1).inputs(t, 15.0, pos)
     raise AssertionError(name)
 
@@ -359,7 +357,7 @@ def test_matches_reference_solve(variant, scenario):
         assert np.sum(r[f"contact{i}"] != ref[f"contact{i}"]) <= np.sum(np.diff(ref[f"contact{i}"]) != 0) + 2
     # and the dissipated friction energy
     for name in ("E_f2", "E_f3") + (("E_piv",) if "th_b" in m.dofs else ()):
-        assert abs(r[name][-1] - ref[name][-1]) <= 1e-3 * ref[name][-1], name
+        assert abs(r[name][-1] - ref[name][-1]) <= 2e-5 * ref[name][-1], name  # seen: 6e-6
 
 
 # ---------------------------------------------------------------------------
