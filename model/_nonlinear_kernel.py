@@ -363,6 +363,8 @@ def nonlinear_recursion(u, dt, level_parts, z0, s0, v0, rot, Phi, G0, G1, H0, H1
                     if in_work[c]:
                         work[nw] = c
                         nw += 1
+                        # s, v of element c: written out at each of its four uses, since an inlined helper
+                        # taking the coordinate array made the whole kernel 40 % slower
                         a_s, a_v = 0.0, 0.0
                         if kind[c] == STOP:
                             for i in range(n):
