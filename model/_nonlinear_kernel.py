@@ -268,7 +268,6 @@ def nonlinear_recursion(u, dt, level_parts, z0, s0, v0, rot, Phi, G0, G1, H0, H1
     iterations = 0
     z_out[0, :] = z
     f_out[0, :] = f
-    e_out[0, :] = 0.0
     for k in range(N - 1):
         for c in range(nc):
             e_start[c] = energy[c]
