@@ -106,8 +106,8 @@ def test_two_variants_concatenate_into_one_long_table(runs):
 
 
 def test_hvplot_draws_one_curve_per_variant(runs):
-    pytest.importorskip("hvplot.pandas")
     import holoviews as hv
+    import hvplot.pandas  # noqa: F401 (registers .hvplot)
 
     df = pd.concat([r.to_dataframe(["z_ch"]) for r in runs.values()], ignore_index=True)
     plot = df.hvplot.line(x="t", y="z_ch", by="variant")

@@ -1,17 +1,14 @@
 """Headless tests of the schematic view: geometry, kinematic rows, frames, rebuilding.
 
-No server and no browser.  The drawing is checked against the geometry
+No server.  The drawing is checked against the geometry
 parameters and the assembler's kinematics; the frames against the simulation
-they are sampled from; the browser callback (if ``node`` is installed) against
-the Python heights.
+they are sampled from; the browser callback, run in Chromium, against the Python
+heights.
 """
 
 from __future__ import annotations
 
 import copy
-import json
-import shutil
-import subprocess
 from types import SimpleNamespace
 
 import numpy as np
@@ -492,8 +489,16 @@ def test_callback_is_one_file_with_list_arguments():
     assert "for (const src of multi)" in ANIMATE_JS and "for (const src of flat)" in ANIMATE_JS
 
 
-def run_js(v, k, mag):
-    """Run the view's JS callback in node for frame ``k`` (plain objects for the models): glyph data by group, label."""
+# the view's callback as BokehJS runs it: a function of its named args, each model with .data and .change.emit()
+_RUN_CALLBACK = """([objs, names, body]) => {
+    for (const o of Object.values(objs).flat()) { o.change = {emit() {}}; }
+    new Function(...names, body)(...names.map((n) => objs[n]));
+    return objs;
+}"""
+
+
+def run_js(page, v, k, mag):
+    """Run the view's JS callback in Chromium for frame ``k`` (plain objects for the models): glyph data by group, label."""
     def data(src):
         return {key: val.tolist() if isinstance(val, np.ndarray) else [x.tolist() if isinstance(x, np.ndarray) else x for x in val]
                 for key, val in src.data.items()}
@@ -501,28 +506,17 @@ def run_js(v, k, mag):
     plain = {"player": {"value": k}, "slider": {"value": mag}, "label": {"text": ""}}
     objs = {name: plain[name] if name in plain else [{"data": data(s)} for s in value] if isinstance(value, list)
             else {"data": data(value)} for name, value in v.callback_args.items()}
-    names = list(objs)
-    script = (
-        f"const objs = {json.dumps(objs)};\n"
-        "for (const o of Object.values(objs).flat()) { o.change = {emit() {}}; }\n"
-        f"const cb = new Function({', '.join(json.dumps(n) for n in names)}, {json.dumps(ANIMATE_JS)});\n"
-        f"cb({', '.join(f'objs[{json.dumps(n)}]' for n in names)});\n"
-        "console.log(JSON.stringify(objs));\n"
-    )
-    run = subprocess.run(["node", "-"], input=script, capture_output=True, text=True, timeout=60)
-    assert run.returncode == 0, run.stderr
-    out = json.loads(run.stdout)
+    out = page.evaluate(_RUN_CALLBACK, [objs, list(objs), ANIMATE_JS])
     where = {id(src): (name, i) for name in ("multi", "flat") for i, src in enumerate(v.callback_args[name])}
     return {g: out[where[id(v.sources[g])][0]][where[id(v.sources[g])][1]]["data"] for g, _, _ in GROUPS}, out["label"]["text"]
 
 
-@pytest.mark.skipif(shutil.which("node") is None, reason="node not installed")
-def test_browser_callback_matches_python(state):
+def test_browser_callback_matches_python(state, page):
     """The JS heights equal the Python ones."""
     v = SchematicView(state=state)
     assert v.drawing.road_s.size == N_ROAD_SAMPLES  # the bump: road profile drawn
     k, mag = 52, 7.5
-    got, label = run_js(v, k, mag)
+    got, label = run_js(page, v, k, mag)
     assert label == f"t = {k / FPS:.2f} s"
     ref = pad_glyph_data(glyph_data(v.drawing, v.frames.values[k].astype(float), mag), glyph_capacity())
     for group, kind, _ in GROUPS:
@@ -586,9 +580,8 @@ def test_linear_run_is_always_in_contact():
     assert np.all(mode_frames(r, "9dof", 0).flags == [1, 1, 1, 0, 0, 0, 0, 0, 0])  # a mode: on the road, stops free
 
 
-@pytest.mark.skipif(shutil.which("node") is None, reason="node not installed")
-def test_browser_callback_shows_flight_and_stops():
-    """In node: a frame with a wheel in flight, one with each stop engaged, one where a linear tire pulls."""
+def test_browser_callback_shows_flight_and_stops(page):
+    """In Chromium: a frame with a wheel in flight, one with each stop engaged, one where a linear tire pulls."""
     v = SchematicView(state=(s := create_state()))
     s.result = rough()
     assert v.frames.nonlinear and v.toggle.labels == ["A: 9dof nonlinear", "B: 9dof nonlinear"]
@@ -597,7 +590,7 @@ def test_browser_callback_shows_flight_and_stops():
     frames = {"flight": int(np.flatnonzero(g[:, 0] == 0)[0]), "compression": int(np.flatnonzero(g[:, 6:].max(1) > 0)[0]),
               "rebound": int(np.flatnonzero(g[:, 6:].min(1) < 0)[0])}
     for what, k in frames.items():
-        got, _ = run_js(v, k, 3.0)
+        got, _ = run_js(page, v, k, 3.0)
         ref = pad_glyph_data(glyph_data(v.drawing, v.frames.values[k].astype(float), 3.0, g[k]), glyph_capacity())
         for group in ("wheels", "tires", "dampers", "stops"):
             col = "line" if group == "wheels" else "color"
@@ -611,7 +604,7 @@ def test_browser_callback_shows_flight_and_stops():
             assert st["color"][st["name"].index(f"bump stop {i}")] == want
     s.result = rough(nonlinear=False)  # the linear run, keyed by variant: the tire pulls, in magenta
     k = int(np.flatnonzero(v.frames.flags[:, 3])[0])
-    got, _ = run_js(v, k, 3.0)
+    got, _ = run_js(page, v, k, 3.0)
     assert got["wheels"]["line"][got["wheels"]["name"].index("wheel 1")] == STATE_COLORS["pull"]
     assert got["tires"]["alpha"][got["tires"]["name"].index("tire 1: k_t1")] == 1.0
 

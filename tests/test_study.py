@@ -112,7 +112,8 @@ def test_pareto_front_equals_brute_force_dominance():
 
 
 def test_study_runs_identically_on_a_dask_cluster(tmp_path):
-    distributed = pytest.importorskip("distributed")
+    import distributed
+
     study = Study([StudyParameter("l_Ls", n=6), StudyParameter("c_piv", n=5)], variants=("8dof", "9dof"),
                   metrics=("a_w", "road_stress", "f_walk"))
     local = run_study(study, chunk_size=7).results

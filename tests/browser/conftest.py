@@ -1,7 +1,7 @@
 """Real-browser fixtures: a `panel serve` of the dashboard and Debian's Chromium.
 
-Playwright never downloads a browser here: the launch fixture points it at
-/usr/bin/chromium (installed by `make test` when missing).
+Playwright never downloads a browser here: the launch fixture (tests/conftest.py)
+points it at /usr/bin/chromium (installed by `make test` when missing).
 """
 
 from __future__ import annotations
@@ -21,30 +21,12 @@ ROOT = Path(__file__).resolve().parents[2]
 # Playwright's 5 s default for an expectation: a tab's first build or a solve can take longer when
 # the other test worker loads both cores of a slow CI machine (waits end as soon as the page is there)
 expect.set_options(timeout=15_000)
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 
 
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: run `make test` (it installs Debian's chromium) or `apt-get install chromium`")
-    return {
-        **browser_type_launch_args,
-        "executable_path": CHROMIUM,
-        "args": ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage"],
-    }
-
-
-@pytest.fixture(scope="session")
-def browser_context_args(browser_context_args):
-    return {**browser_context_args, "viewport": {"width": 1600, "height": 1000}}
 
 
 class Server:
