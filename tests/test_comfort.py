@@ -29,10 +29,22 @@ from model.weighting import (
 )
 
 # ---------------------------------------------------------------------------
+# ISO 2631-1:1997 Annex A, Table A.2: the weightings' constants, typed here from
+# the standard (not read from model.weighting).  f in Hz; f3 = None is f3 → ∞
+# (Wf's a-v transition has no numerator); f5 = None: no upward step (Wd).
+# ---------------------------------------------------------------------------
+ISO_TABLE_A2 = {
+    #     f1     f2     f3    f4     Q4    f5      Q5    f6    Q6
+    "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),
+    "Wd": (0.4, 100.0, 2.0, 2.0, 0.63, None, None, None, None),
+    "Wf": (0.08, 0.63, None, 0.25, 0.86, 0.0625, 0.80, 0.1, 0.80),
+}
+
+# ---------------------------------------------------------------------------
 # ISO 2631-1:1997 Table 3 (Wk, Wd) and Table 4 (Wf): weighting factors x 1000
-# at the nominal one-third-octave frequencies, as transcribed in public
-# sources (the standard itself is not freely available).  Values are kept as
-# printed strings so the test knows their rounding.
+# at the one-third-octave bands, as transcribed in public sources (the
+# standard itself is not freely available).  Kept as printed strings so the
+# test knows their rounding.
 # Wd at 10 Hz is left out: two transcriptions print 212, which is 5 % off the
 # transfer function and breaks the table's own 1/f trend (253 at 8 Hz,
 # 161 at 12.5 Hz); another transcription prints 202.  Not verifiable here.
@@ -60,68 +72,64 @@ TABLE4_WF = {
     1.0: "23.5", 1.25: "9.98", 1.6: "3.77", 2.0: "1.55", 2.5: "0.64", 3.15: "0.25",
     4.0: "0.097",
 }
+TABLES = {"Wk": TABLE3_WK, "Wd": TABLE3_WD, "Wf": TABLE4_WF}
 
 
-def _half_unit(printed: str) -> float:
-    """Half a unit of the last printed digit (the table's rounding error)."""
+def _last_digit(printed: str) -> float:
+    """One unit of the last printed digit."""
     decimals = len(printed.split(".")[1]) if "." in printed else 0
-    return 0.5 * 10.0**-decimals
+    return 10.0**-decimals
 
 
-@pytest.mark.parametrize(
-    "name, table", [("Wk", TABLE3_WK), ("Wd", TABLE3_WD), ("Wf", TABLE4_WF)]
-)
-def test_gain_matches_iso_tables(name, table):
-    f = np.array(list(table))
-    expected = np.array([float(v) for v in table.values()]) / 1000.0
-    rounding = np.array([_half_unit(v) for v in table.values()]) / 1000.0
-    got = weighting_gain(name, f)
-    # The tables are printed at nominal (not exact 10^(n/10)) band frequencies
-    # and rounded to 3 significant figures (2 for the smallest Wf values):
-    # allow 1 % plus the rounding of the last printed digit.
-    tol = 0.01 * expected + rounding
-    assert np.all(np.abs(got - expected) <= tol), np.c_[f, got, expected]
-
-
-def test_brief_spot_values():
-    # Spot values quoted for ISO 2631-1 Table 3 (0.769 at 16 Hz in one
-    # source, 0.768 in others: both within the 1 % table tolerance).
-    g = weighting_gain("Wk", [1.0, 4.0, 16.0])
-    np.testing.assert_allclose(g, [0.482, 0.967, 0.769], rtol=0.01)
-
-
-def _closed_form(name: str, f: np.ndarray) -> np.ndarray:
-    """The Annex A transfer functions written exactly as in the standard."""
-    p = WEIGHTINGS[name]
-    s = 1j * 2 * np.pi * f
-    w1, w2, w4 = 2 * np.pi * p.f1, 2 * np.pi * p.f2, 2 * np.pi * p.f4
-    hh = 1 / (1 + np.sqrt(2) * w1 / s + (w1 / s) ** 2)
-    hl = 1 / (1 + np.sqrt(2) * s / w2 + (s / w2) ** 2)
-    num = 1 if p.f3 is None else 1 + s / (2 * np.pi * p.f3)
-    ht = num / (1 + s / (p.q4 * w4) + (s / w4) ** 2)
+def iso_weighting(name: str, f) -> np.ndarray:
+    """The Annex A transfer function H = Hh·Hl·Ht·Hs at p = j2πf, from the standard's constants (ISO_TABLE_A2)."""
+    f1, f2, f3, f4, q4, f5, q5, f6, q6 = ISO_TABLE_A2[name]
+    p = 2j * np.pi * np.asarray(f, dtype=float)
+    w1, w2, w4 = 2 * np.pi * f1, 2 * np.pi * f2, 2 * np.pi * f4
+    hh = 1 / (1 + np.sqrt(2) * w1 / p + (w1 / p) ** 2)  # high pass (band limit)
+    hl = 1 / (1 + np.sqrt(2) * p / w2 + (p / w2) ** 2)  # low pass (band limit)
+    ht = (1 if f3 is None else 1 + p / (2 * np.pi * f3)) / (1 + p / (q4 * w4) + (p / w4) ** 2)  # a-v transition
     hs = 1
-    if p.f5 is not None:
-        w5, w6 = 2 * np.pi * p.f5, 2 * np.pi * p.f6
-        hs = ((1 + s / (p.q5 * w5) + (s / w5) ** 2)
-              / (1 + s / (p.q6 * w6) + (s / w6) ** 2) * (p.f5 / p.f6) ** 2)
+    if f5 is not None:  # upward step
+        w5, w6 = 2 * np.pi * f5, 2 * np.pi * f6
+        hs = (1 + p / (q5 * w5) + (p / w5) ** 2) / (1 + p / (q6 * w6) + (p / w6) ** 2) * (w5 / w6) ** 2
     return hh * hl * ht * hs
 
 
 @pytest.mark.parametrize("name", ["Wk", "Wd", "Wf"])
-def test_response_equals_annex_a_formulas(name):
-    f = np.geomspace(0.01, 1000.0, 500)
-    np.testing.assert_allclose(weighting_response(name, f), _closed_form(name, f), rtol=1e-12)
-    np.testing.assert_allclose(weighting_gain(name, f), np.abs(_closed_form(name, f)), rtol=1e-12)
+def test_gain_matches_iso_tables_to_their_printed_digits(name):
+    """The module's |W| against the standard's Tables 3 and 4, to one unit of the last printed digit.
+
+    The tables are computed at the nominal band frequencies (1, 1.25, 1.6, ... Hz): there the
+    worst entry of the three is 0.7 of a unit off (Wk at 16 Hz, 768.7 printed 768), while at the
+    exact 10^(n/10) frequencies the printed values are up to 2.5 % (55 units) off.
+    """
+    table = TABLES[name]
+    f = np.array(list(table))
+    expected = np.array([float(v) for v in table.values()]) / 1000.0
+    unit = np.array([_last_digit(v) for v in table.values()]) / 1000.0
+    got = weighting_gain(name, f)
+    assert np.all(np.abs(got - expected) <= unit), np.c_[f, got * 1000, expected * 1000]
+    # the test's own closed form reads the tables the same way
+    assert np.all(np.abs(np.abs(iso_weighting(name, f)) - expected) <= unit)
+
+
+@pytest.mark.parametrize("name, bands", [("Wk", range(-10, 27)), ("Wd", range(-10, 20)), ("Wf", range(-17, 7))])
+def test_response_equals_the_standards_closed_form_at_the_exact_bands(name, bands):
+    """W(j2πf) at the exact one-third-octave frequencies 10^(n/10) (the tables' ranges), and on a dense grid,
+    against the closed form written here from Table A.2: the same formula, so to round-off."""
+    f = 10.0 ** (np.array(list(bands)) / 10.0)
+    np.testing.assert_allclose(weighting_response(name, f), iso_weighting(name, f), rtol=1e-12)
+    np.testing.assert_allclose(weighting_gain(name, f), np.abs(iso_weighting(name, f)), rtol=1e-12)
+    dense = np.geomspace(0.01, 1000.0, 500)
+    np.testing.assert_allclose(weighting_response(name, dense), iso_weighting(name, dense), rtol=1e-12)
 
 
 def test_parameter_table_and_limits():
     assert set(WEIGHTINGS) == {"Wk", "Wd", "Wf"}
     wk, wd, wf = WEIGHTINGS["Wk"], WEIGHTINGS["Wd"], WEIGHTINGS["Wf"]
-    assert (wk.f1, wk.f2, wk.f3, wk.f4, wk.q4, wk.f5, wk.q5, wk.f6, wk.q6) == (
-        0.4, 100, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91)
-    assert (wd.f1, wd.f2, wd.f3, wd.f4, wd.q4, wd.f5) == (0.4, 100, 2, 2, 0.63, None)
-    assert (wf.f1, wf.f2, wf.f3, wf.f4, wf.q4, wf.f5, wf.q5, wf.f6, wf.q6) == (
-        0.08, 0.63, None, 0.25, 0.86, 0.0625, 0.80, 0.1, 0.80)
+    for name, p in (("Wk", wk), ("Wd", wd), ("Wf", wf)):
+        assert (p.f1, p.f2, p.f3, p.f4, p.q4, p.f5, p.q5, p.f6, p.q6) == ISO_TABLE_A2[name]
     # At f = 0 the band-limiting high pass is exactly zero (no division by s).
     assert weighting_gain("Wk", 0.0) == 0.0
     # Case-insensitive names; scalars give 0-d arrays.
