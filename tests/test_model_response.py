@@ -100,36 +100,50 @@ def test_free_response_energy_decay_equals_dissipated_work(variant):
 
 
 def _bump_energy_residual(m, dt, duration=4.0):
-    """Residual of Δ(½q̇ᵀMq̇ + ½qᵀK_sq) − ∫(Σ F_t·ż_w − q̇ᵀC_sq̇)dt over a bump, and the energy scale."""
+    """Residual of Δ(½q̇ᵀMq̇ + ½qᵀK_sq) − ∫(Σ F_t·ż_w − q̇ᵀC_sq̇)dt over a bump, and the energy scale.
+
+    The tires are written here, not read from the model: F_t = k_t(u − z_w) + c_t(u̇ − ż_w) on each
+    wheel, and q̇ = x₂ + M⁻¹C_u u is recovered with a C_u built by hand (c_t on the wheel rows).
+    ``simulate`` holds u linear between samples, so u̇ is each interval's (u_{k+1} − u_k)/dt and the
+    tire power jumps at the samples: the trapezoid runs per interval with that interval's u̇.
+    """
     p = m.parameters
     v = p.values()
     t = time_grid(duration, dt)
     u = Bump(start=0.5 * SPEED).inputs(t, SPEED, axle_positions(p))
     r = simulate(m, t, u)
-    q, qd = _q_qdot(m, r)
+    n = len(m.dofs)
+    wheels = [_wheel_index(m, i) for i in range(3)]
+    k_t = np.array([v[f"k_t{i + 1}"] for i in range(3)])
+    c_t = np.array([v[f"c_t{i + 1}"] for i in range(3)])
+    C_u = np.zeros((n, 3))
+    C_u[wheels, [0, 1, 2]] = c_t
+    q = r.x[:, :n]
+    qd = r.x[:, n:] + u @ np.linalg.solve(m.M, C_u).T
     K_s, C_s = m.K.copy(), m.C.copy()
-    power_in = np.zeros(t.size)
-    for i in range(3):
-        w = _wheel_index(m, i)
-        k = v[f"k_t{i + 1}"]
-        K_s[w, w] -= k  # the truck without its tires
-        C_s[w, w] -= v[f"c_t{i + 1}"]
-        F = k * (u[:, i] - q[:, w])  # tire force on the wheel, up (c_t = 0 here)
-        power_in += F * qd[:, w]
+    K_s[wheels, wheels] -= k_t  # the truck without its tires
+    C_s[wheels, wheels] -= c_t
+    u_rate = np.diff(u, axis=0) / dt  # (N-1, 3), constant on each interval
+
+    def net_power(k, rate):  # at samples k, with the interval's road rate
+        z_w, zd_w = q[k][:, wheels], qd[k][:, wheels]
+        F = k_t * (u[k] - z_w) + c_t * (rate - zd_w)  # tire force on the wheel, up
+        return np.sum(F * zd_w, axis=1) - np.einsum("ki,ij,kj->k", qd[k], C_s, qd[k])
+
+    k = np.arange(t.size - 1)
+    work = np.r_[0.0, np.cumsum(0.5 * dt * (net_power(k, u_rate) + net_power(k + 1, u_rate)))]
     E = _energy(m.M, K_s, q, qd)
-    P_net = power_in - np.einsum("ki,ij,kj->k", qd, C_s, qd)
-    resid = (E - E[0]) - _trapz_cum(P_net, dt)
-    return t, resid, E, _energy(m.M, m.K, q, qd)
+    return t, (E - E[0]) - work, E, _energy(m.M, m.K, q, qd)
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-@pytest.mark.parametrize("damped", [False, True])
-def test_bump_energy_change_equals_tire_work(variant, damped):
-    """Over a bump: Δ(½q̇ᵀMq̇ + ½qᵀK_sq) = ∫Σ F_t·ż_w dt − ∫q̇ᵀC_sq̇ dt, with K_s, C_s the truck without its tires."""
-    # the balance counts the tire springs only: take the tires undamped
-    undamped_tires = {"c_t1": 0.0, "c_t2": 0.0, "c_t3": 0.0}
-    p = params_for(variant, **undamped_tires) if damped else params_for(variant, **NO_DAMPING)
-    assert p.c_t1 == p.c_t2 == p.c_t3 == 0.0
+@pytest.mark.parametrize("damping", ["none", "truck", "truck and tires"])
+def test_bump_energy_change_equals_tire_work(variant, damping):
+    """Over a bump: Δ(½q̇ᵀMq̇ + ½qᵀK_sq) = ∫Σ F_t·ż_w dt − ∫q̇ᵀC_sq̇ dt, with K_s, C_s the truck without its
+    tires and F_t = k_t(u − z_w) + c_t(u̇ − ż_w) written by hand (so a wrong K_u or C_u breaks it)."""
+    changes = {"none": NO_DAMPING, "truck": {"c_t1": 0.0, "c_t2": 0.0, "c_t3": 0.0}, "truck and tires": TIRE_DAMPING}
+    p = params_for(variant, **changes[damping])
+    assert (p.c_t1 > 0) == (damping == "truck and tires")
     m = build_model(p, variant)
     dt = 2.5e-4
     t, res1, E, E_all = _bump_energy_residual(m, dt)
@@ -137,11 +151,11 @@ def test_bump_energy_change_equals_tire_work(variant, damped):
     scale = E.max()
     assert scale > 10.0  # the bump really put energy in (J)
     r1, r2 = np.max(np.abs(res1)), np.max(np.abs(res2))
-    print(f"\n{variant} damped={damped}: max balance residual {r1:.3g} J (dt) → {r2:.3g} J (dt/2), energy scale {scale:.4g} J")
+    print(f"\n{variant} damping={damping}: max balance residual {r1:.3g} J (dt) → {r2:.3g} J (dt/2), energy scale {scale:.4g} J")
     # the residual is the O(dt²) error of the trapezoid rule: small, and shrinking ~4x per halving
-    assert r2 < 1e-5 * scale
+    assert r2 < 2.5e-6 * scale  # measured ≤ 1.1e-6 (9dof, truck damping)
     assert r2 < r1 / 3
-    if not damped:
+    if damping == "none":
         # no dissipation: once the road is flat again, the energy with the tire springs stays constant
         after = t > 0.5 + (p.s_3 + Bump().length) / SPEED
         assert np.ptp(E_all[after]) <= 1e-9 * scale
@@ -507,14 +521,21 @@ def test_combined_response_is_delayed_sum(variant):
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_thousand_frequencies_vectorized(variant):
-    """1,000 frequencies at once give finite responses of the expected shape (all outputs, 3 inputs, combined)."""
-    m = build_model(params_for(variant), variant)
+def test_thousand_frequencies_at_once_equal_the_receptance_at_each(variant):
+    """1,000 frequencies in one call: every DOF's H_i equals (K − ω²M + jωC)⁻¹(K_u + jωC_u) solved at that
+    frequency alone (tire damping on), and the combined response is their delayed sum."""
+    p = params_for(variant, **TIRE_DAMPING)
+    m = build_model(p, variant)
     f = np.logspace(-1, 2, 1000)
     fr = m.frequency_response(f, speed=SPEED)
     assert fr.H.shape == (1000, len(m.outputs.names), 3)
-    assert fr.combined.shape == (1000, len(m.outputs.names))
-    assert np.all(np.isfinite(fr.H)) and np.all(np.isfinite(fr.combined))
+    rows = [fr.outputs.index(d) for d in m.dofs]
+    for k in range(0, f.size, 37):
+        w = 2 * np.pi * f[k]
+        Q = np.linalg.solve(m.K - w * w * m.M + 1j * w * m.C, m.K_u + 1j * w * m.C_u)
+        np.testing.assert_allclose(fr.H[k, rows], Q, rtol=0, atol=1e-9 * np.abs(Q).max())
+        delays = np.exp(-1j * w * np.array([0.0, p.s_2, p.s_3]) / SPEED)
+        np.testing.assert_allclose(fr.combined[k, rows], Q @ delays, rtol=0, atol=1e-9 * np.abs(Q).max())
 
 
 def test_a_speed_change_reuses_the_models_transfer_and_only_delays_the_axles():
