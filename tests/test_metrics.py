@@ -130,8 +130,9 @@ def test_road_friendly_virtual_test_matches_a_free_vibration():
     f_d = 1.0 / (2 * np.mean(np.diff(tp)))  # peaks of |z| every half period
     delta = np.mean(np.log(zp[:-1] / zp[1:])) * 2  # per full period
     zeta = delta / np.sqrt(4 * np.pi**2 + delta**2)
-    assert f_d == pytest.approx(out["f_rf"][0], rel=0.08)
-    assert zeta == pytest.approx(out["zeta_rf"][0], rel=0.2)
+    # measured: f +0.23 %, ζ +1.95 % (a four-peak estimate on a 2 ms grid, with the other modes' tails)
+    assert f_d == pytest.approx(out["f_rf"][0], rel=0.006)
+    assert zeta == pytest.approx(out["zeta_rf"][0], rel=0.05)
     assert out["road_friendly"][0] == float(out["f_rf"][0] <= 2.0 and out["zeta_rf"][0] >= 0.2)
 
 

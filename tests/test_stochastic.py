@@ -20,7 +20,7 @@ from model import TruckParameters, build_model, simulate
 from model.comfort import ride_comfort
 from model.road import Bump, ProfileRoad, RandomRoad, TimeRoad, axle_positions, time_grid
 from model.roughness import ISO8608_GD_N0, N0, profile_rms, temporal_road_psd
-from model.stochastic import StochasticResponse, random_road_response
+from model.stochastic import StochasticResponse, random_road_response, stationary_vdv
 from model.sweep import SpeedSweep, max_safe_speed, speed_sweep
 from model.weighting import weighting_gain
 
@@ -195,14 +195,34 @@ def test_frequency_domain_matches_long_simulation(variant, changes):
     r = simulate(m, t, u)
     fd = random_road_response(m, "C", v, outputs=["z_ch", "a_z_s", "F_t2"])
     k = int(round(settle / dt))  # drop the start-up transient (the run starts at rest on an uneven road)
+    # Tolerances are ~2.5x the error this fixed seed (11) shows (8dof / 9dof): z_ch -0.14/-0.10 %,
+    # a_z_s +0.015/+0.018 %, F_t2 -0.75/-0.37 % (the sampled road's short waves: -0.7 % on every seed
+    # for 8dof), a_w +0.015/+0.026 %, VDV -0.05/-0.08 %, MSDV -0.13/-0.13 %.  Another seed moves them by
+    # the record's sampling spread (a_w up to 0.3 %, VDV up to 1.2 % over seeds 1-6), so keep the seed.
+    tol = {"z_ch": 0.004, "a_z_s": 5e-4, "F_t2": 0.02}
     for name in ("z_ch", "a_z_s", "F_t2"):
         td = math.sqrt(np.mean(r[name][k:] ** 2))
-        assert td == pytest.approx(fd.rms[name], rel=0.02), name
+        assert td == pytest.approx(fd.rms[name], rel=tol[name]), name
     rc = ride_comfort(t, r["a_z_s"], settle_time=settle)
-    assert rc.a_w == pytest.approx(fd.a_w, rel=0.02)
+    assert rc.a_w == pytest.approx(fd.a_w, rel=8e-4)
     # Gaussian stationary response: VDV = a_w (3T)^¼, MSDV = a_wf √T
-    assert rc.vdv == pytest.approx(fd.vdv(rc.duration), rel=0.03)
-    assert rc.msdv == pytest.approx(fd.msdv(rc.duration), rel=0.03)
+    assert rc.vdv == pytest.approx(fd.vdv(rc.duration), rel=0.002)
+    assert rc.msdv == pytest.approx(fd.msdv(rc.duration), rel=0.003)
+
+
+def test_stationary_vdv_is_the_fourth_moment_of_a_gaussian(models):
+    """VDV = (∫a_w(t)⁴dt)^¼ → (T·E[a⁴])^¼ for a stationary Gaussian a_w(t) of r.m.s. a_w; E[a⁴] here by
+    Gauss-Hermite quadrature of the normal density (exact for a quartic), not by the factor 3."""
+    x, weight = np.polynomial.hermite_e.hermegauss(8)  # ∫ f(x) exp(-x²/2) dx
+    fourth_moment = np.sum(weight * x**4) / math.sqrt(2 * math.pi)  # E[X⁴], X ~ N(0, 1)
+    fd = random_road_response(models["8dof"], "C", 15.0)
+    for T in (60.0, 3600.0, 8 * 3600.0):
+        expected = (T * fourth_moment * fd.a_w**4) ** 0.25
+        assert fd.vdv(T) == pytest.approx(expected, rel=1e-12)
+        assert stationary_vdv(fd.a_w, T) == pytest.approx(expected, rel=1e-12)
+        # MSDV = (∫a_wf² dt)^½ = a_wf √T: the second moment, by the same quadrature
+        second_moment = np.sum(weight * x**2) / math.sqrt(2 * math.pi)
+        assert fd.msdv(T) == pytest.approx(math.sqrt(T * second_moment * fd.a_wf**2), rel=1e-12)
 
 
 # ---------------------------------------------------------------------------
