@@ -61,6 +61,7 @@ test: test-env chromium docs
 
 bench: test-env chromium
 	$(PY) benchmarks/bench_simulate.py
+	$(PY) benchmarks/bench_sweep.py
 	$(PY) benchmarks/bench_nonlinear.py
 	$(PY) benchmarks/bench_dashboard.py
 	$(PY) benchmarks/bench_serve.py --quick

@@ -10,10 +10,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.linalg
 import pytest
 
 from model import Bump, RandomRoad, TruckParameters, axle_positions, build_model, simulate_nonlinear, time_grid
-from model.linearization import equivalent_linearization, friction_dampers, walk_mode
+from model.linearization import equivalent_linearization, friction_dampers
 
 P = TruckParameters()
 
@@ -65,8 +66,26 @@ def test_equivalent_model_reproduces_the_nonlinear_rms(iso_c_run):
             assert abs(equivalent - nonlinear) <= tolerance * nonlinear, (method, name)
             assert abs(plain - nonlinear) >= 0.10 * nonlinear  # the friction matters, and c_eq captures it
     (f0, z0), (f1, z1) = eq.walk_mode
-    assert (f0, z0) == walk_mode(m)
+    assert (f0, z0) == pytest.approx(_walk_eigenvalue(m), rel=1e-9)
+    assert (f1, z1) == pytest.approx(_walk_eigenvalue(eq.model), rel=1e-9)
     assert z1 > z0
+
+
+def _walk_eigenvalue(m) -> tuple[float, float]:
+    """(|λ|/2π, −Re λ/|λ|) of the walk: the mode whose rear wheels rock in anti-phase and follow the beam's
+    ends (z_w2 − z_w3 ≈ 2·l_Ls·θ_b; the beam's 22 Hz pitch on its leaf has them nearly still).  Eigenvalues
+    of the first-order form [[0, I], [−M⁻¹K, −M⁻¹C]], solved here, not by model.modal."""
+    n = len(m.dofs)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(m.M, m.K), -np.linalg.solve(m.M, m.C)]])
+    lam, vec = scipy.linalg.eig(A)
+    w2, w3, beam = (m.dofs.index(d) for d in ("z_w2", "z_w3", "th_b"))
+    l_Ls = 0.5 * (m.values["s_3"] - m.values["s_2"])
+    candidates = [k for k in np.flatnonzero(lam.imag > 1e-9)
+                  if abs(vec[w2, k] - vec[w3, k]) > 10 * abs(vec[w2, k] + vec[w3, k])]  # anti-phase
+    follows = [abs(vec[w2, k] - vec[w3, k]) / (2 * l_Ls * abs(vec[beam, k])) for k in candidates]
+    assert max(follows) > 0.5
+    walk = lam[candidates[int(np.argmax(follows))]]
+    return abs(walk) / (2 * np.pi), -walk.real / abs(walk)
 
 
 def test_rejects_runs_without_friction():

@@ -665,18 +665,28 @@ def test_bad_input_raises_like_simulate(case):
 
 @pytest.mark.parametrize("variant", VARIANTS)
 @pytest.mark.parametrize("dt", [1e-3, 1e-2])
-def test_results_never_nan(variant, dt):
-    """A brutal 0.5 m bump at 25 m/s: every output is finite (or the step is refused with ValueError)."""
+def test_a_brutal_bump_launches_the_truck_and_it_lands(variant, dt):
+    """A 0.5 m bump at 25 m/s: every output stays finite at 1 ms and at 10 ms, every wheel leaves the road and
+    all are back on it at the end.  While all three are off, gravity is the only outside force (bump stops
+    and friction act inside), so the vertical momentum Σm·v falls by exactly W·Δt over the flight."""
     m = build_model(params_for(variant), variant)
-    t, u = _bump_run(m, 25.0, 0.5, 3.0, dt=dt)
-    try:
-        r = simulate_nonlinear(m, t, u)
-    except ValueError as err:
-        assert dt > 1e-3, err  # only a long step may be refused
-        return
-    y = r.outputs(list(r))
-    assert np.all(np.isfinite(y))
-    assert np.all(np.isfinite(r.x))
+    t, u = _bump_run(m, 25.0, 0.5, 12.0, dt=dt)
+    r = simulate_nonlinear(m, t, u)
+    assert np.all(np.isfinite(r.outputs(list(r)))) and np.all(np.isfinite(r.x))
+    contact = np.stack([r[f"contact{i}"] for i in (1, 2, 3)], axis=1)
+    assert np.all(contact.min(axis=0) == 0.0)  # each wheel lifts off
+    assert np.all(contact[t > 10.0] == 1.0)  # and the truck has landed
+    if variant == "9dof-paper":
+        return  # its beam pivot is fixed to the ground, which holds the beam up in the air too
+    airborne = np.flatnonzero(contact.max(axis=1) == 0.0)
+    flights = np.split(airborne, np.flatnonzero(np.diff(airborne) != 1) + 1)
+    first, last = max(flights, key=len)[[0, -1]]
+    assert t[last] - t[first] > 0.3
+    qd = np.stack([r[f"v_{d}"] for d in m.dofs], axis=1)
+    momentum = qd @ m.matrices.gravity_force / -9.81  # Σ m·J·q̇ of the translational masses (f_g = −Σ m·g·J), up
+    loss = momentum[first] - momentum[last]
+    # measured: ≤ 4e-7 at 1 ms, ≤ 6e-4 at 10 ms (contact changes inside the first and last steps)
+    assert loss == pytest.approx(m.matrices.total_weight * (t[last] - t[first]), rel=1e-6 if dt < 2e-3 else 1.5e-3)
 
 
 def test_membership_of_outputs():

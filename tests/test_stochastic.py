@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import time
 
 import numpy as np
 import pytest
@@ -270,25 +269,6 @@ def test_sweep_limit_is_consistent_with_its_criteria():
     assert np.all(ok[: k + 1]) and not ok[k + 1]
     assert speeds[k] <= lim.speed <= speeds[k + 1]
     np.testing.assert_array_equal(res.tires_on_ground, res.worst_dlc < 1 / 3)
-
-
-def test_fifty_speed_sweep_timing():
-    speeds = np.linspace(2.0, 30.0, 50)
-    speed_sweep(P, ("8dof", "9dof"), speeds[:3], "C")  # warm-up (imports, caches)
-    t0 = time.perf_counter()
-    sw = speed_sweep(P, ("8dof", "9dof"), speeds, "C")
-    elapsed = time.perf_counter() - t0
-    print(f"\n50-speed random-road sweep, 8dof + 9dof, class C: {1e3 * elapsed:.0f} ms")
-    t0 = time.perf_counter()
-    bw = speed_sweep(P, ("8dof", "9dof"), speeds, Bump(0.05, 0.5, 0.5))
-    print(f"50-speed bump sweep, 8dof + 9dof: {1e3 * (time.perf_counter() - t0):.0f} ms")
-    assert bw.kind == "profile"
-    for s in (sw, bw):
-        for variant in s.variants:
-            res = s[variant]
-            for arr in (res.a_w, res.vdv, res.msdv, res.dlc, res.min_total_load):
-                assert np.all(np.isfinite(arr))
-            assert res.a_w.shape == (50,) and res.dlc.shape == (50, 3)
 
 
 def _td_bump(p, variant, bump, v, record, dt=0.004, lead=1.0):

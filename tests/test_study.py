@@ -13,8 +13,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from model import TruckParameters
-from model.metrics import design_metrics
+from model import TruckParameters, build_model, simulate
+from model.road import axle_positions, time_grid
+from model.stochastic import random_road_response
 from model.parameters import PARAMETER_SPECS, SPECS_BY_NAME
 from model import Study, StudyParameter, evaluate_designs, load_study, pareto_front, run_study
 
@@ -34,12 +35,17 @@ def test_grid_designs_are_the_full_factorial_of_the_ranges():
 
 
 def test_beam_length_moves_the_rear_axles_about_the_pivot():
+    """l_Ls puts axles 2 and 3 at s_p ∓ l_Ls: each row's a_w is that truck's, as random_road_response gives it."""
     study = Study([StudyParameter("l_Ls", 0.5, 0.7, n=3)], variants=("9dof",), metrics=("a_w", "dlc2"))
     results = run_study(study).results
     p = TruckParameters()
-    for l_Ls, a_w in zip(results["l_Ls"], results["a_w"]):
-        direct = design_metrics({"s_2": [p.s_p - l_Ls], "s_3": [p.s_p + l_Ls]}, "9dof", metrics=["a_w"])
-        assert a_w == direct["a_w"][0]
+    for l_Ls, a_w, dlc2 in zip(results["l_Ls"], results["a_w"], results["dlc2"]):
+        m = build_model(TruckParameters(s_2=p.s_p - l_Ls, s_3=p.s_p + l_Ls), "9dof")
+        single = random_road_response(m, study.road_class, study.speed)
+        # the batch integrates every design on one band grid, the single model on its own
+        assert a_w == pytest.approx(single.a_w, rel=1e-4)
+        assert dlc2 == pytest.approx(single.dlc[1], rel=1e-4)
+    assert np.ptp(results["a_w"]) > 1e-3 * results["a_w"].mean()  # the length really matters
 
 
 def test_elasticities_sum_to_zero_for_scale_free_metrics():
@@ -236,7 +242,7 @@ def test_cli_writes_parquet_and_csv_with_provenance(tmp_path, capsys):
 
 
 def test_a_measured_road_is_a_design_condition(tmp_path):
-    """Study(road=...): the profile metrics of every design and variant are design_metrics' on that road;
+    """Study(road=...): the profile metrics of every design and variant are those of that truck simulated along the road;
     the road survives to_dict, from_dict and a TOML file's [road] file; without it the metrics are refused."""
     from pathlib import Path
 
@@ -249,9 +255,20 @@ def test_a_measured_road_is_a_design_condition(tmp_path):
     table = run_study(study).results
     for variant in ("8dof", "9dof"):
         rows = table[table["variant"] == variant]
-        direct = design_metrics({"k_Ls": rows["k_Ls"].to_numpy()}, variant, metrics=metrics, road=road, speed=4.0)
-        for name in metrics:
-            np.testing.assert_array_equal(rows[name].to_numpy(), direct[name])
+        for k_Ls, seat_peak, min_load in zip(rows["k_Ls"], rows["profile_seat_peak"], rows["profile_min_load"]):
+            # the same drive, by hand: axle 1 meets the profile's start 0.5 s in, on level road at its
+            # first height, and the run ends 3 s after axle 3 leaves it; simulate one truck along it
+            m = build_model(TruckParameters(k_Ls=k_Ls), variant)
+            s_i = axle_positions(m.parameters)
+            start, end = road.extent
+            t = time_grid(0.5 + (end - start + s_i[2]) / 4.0 + 3.0, 0.002)
+            u = road.height_at(start - 4.0 * 0.5 + 4.0 * t[:, None] - s_i[None, :]) - road.height_at(start)
+            r = simulate(m, t, u)
+            static = m.static_equilibrium().tire_forces
+            loads = np.stack([static[i] + r[f"F_t{i + 1}"] for i in range(3)], axis=1) / static
+            assert seat_peak == pytest.approx(np.max(np.abs(r["a_z_s"])), rel=1e-8)
+            assert min_load == pytest.approx(loads.min(), rel=1e-8)
+    assert np.ptp(table["profile_seat_peak"]) > 0.01 * table["profile_seat_peak"].mean()  # k_Ls matters
     again = Study.from_dict(study.check().to_dict()).check()
     assert np.array_equal(again.road.x, road.x) and np.array_equal(again.road.z, road.z)
     toml = tmp_path / "study.toml"
