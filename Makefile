@@ -12,7 +12,7 @@ SPEEDUPS ?= $(or $(TANDEM_RIDE_SPEEDUPS),1)
 LOCK_RUN  := requirements/run.txt
 LOCK_TEST := requirements/test.txt
 
-.PHONY: run test docs env test-env chromium bench screenshot clean lock
+.PHONY: run test docs env test-env chromium bench mutants screenshot clean lock
 
 $(VENV)/.created:
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "Python >= 3.11 required, found " + sys.version' 
@@ -58,6 +58,9 @@ docs: test-env
 
 test: test-env chromium docs
 	$(PY) -m pytest -n 2 --dist loadgroup -q
+
+mutants: test-env
+	$(PY) .ci/mutants.py
 
 bench: test-env chromium
 	$(PY) benchmarks/bench_simulate.py

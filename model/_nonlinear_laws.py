@@ -9,6 +9,10 @@ per run.
 
 Element kinds (``kind``): 0 friction (par = F, β, 1/β, β/(2F)), 1 stop (k, gap_c, gap_r),
 2 tire contact (k, c; ``road`` = its axle, ``static`` = its static load).
+
+These laws are inlined into the kernel, and numba's on-disk cache keys the kernel on
+_nonlinear_kernel.py's own time stamp only: after editing a law, touch that file (or clear
+its ``__pycache__``), or the old compiled law is served.
 """
 
 from __future__ import annotations
