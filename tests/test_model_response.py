@@ -533,9 +533,9 @@ def test_thousand_frequencies_at_once_equal_the_receptance_at_each(variant):
     for k in range(0, f.size, 37):
         w = 2 * np.pi * f[k]
         Q = np.linalg.solve(m.K - w * w * m.M + 1j * w * m.C, m.K_u + 1j * w * m.C_u)
-        np.testing.assert_allclose(fr.H[k, rows], Q, rtol=0, atol=1e-9 * np.abs(Q).max())
+        np.testing.assert_allclose(fr.H[k, rows], Q, rtol=0, atol=1e-11 * np.abs(Q).max())
         delays = np.exp(-1j * w * np.array([0.0, p.s_2, p.s_3]) / SPEED)
-        np.testing.assert_allclose(fr.combined[k, rows], Q @ delays, rtol=0, atol=1e-9 * np.abs(Q).max())
+        np.testing.assert_allclose(fr.combined[k, rows], Q @ delays, rtol=0, atol=1e-11 * np.abs(Q).max())
 
 
 def test_a_speed_change_reuses_the_models_transfer_and_only_delays_the_axles():

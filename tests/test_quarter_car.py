@@ -57,7 +57,7 @@ def test_quarter_car_transmissibility_equals_its_closed_form():
                 rows = [dofs.index(f"z_s{i}"), dofs.index(f"z_u{i}")]
                 expected = np.zeros((2, 3), complex)
                 expected[:, i - 1] = zs, zu
-                np.testing.assert_allclose(H[rows], expected, rtol=0, atol=1e-10 * max(abs(zs), abs(zu)))
+                np.testing.assert_allclose(H[rows], expected, rtol=0, atol=1e-12 * max(abs(zs), abs(zu)))
     # the road-rate term matters: without c_t·u̇ (C_u = 0) the transmissibility is visibly different
     w = 2 * np.pi * 9.5
     no_rate = np.linalg.solve(mat.K - w * w * mat.M + 1j * w * mat.C, mat.K_u)

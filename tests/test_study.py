@@ -42,9 +42,8 @@ def test_beam_length_moves_the_rear_axles_about_the_pivot():
     for l_Ls, a_w, dlc2 in zip(results["l_Ls"], results["a_w"], results["dlc2"]):
         m = build_model(TruckParameters(s_2=p.s_p - l_Ls, s_3=p.s_p + l_Ls), "9dof")
         single = random_road_response(m, study.road_class, study.speed)
-        # the batch integrates every design on one band grid, the single model on its own
-        assert a_w == pytest.approx(single.a_w, rel=1e-4)
-        assert dlc2 == pytest.approx(single.dlc[1], rel=1e-4)
+        assert a_w == pytest.approx(single.a_w, rel=1e-12)  # the same band grid: to round-off (2e-15)
+        assert dlc2 == pytest.approx(single.dlc[1], rel=1e-12)
     assert np.ptp(results["a_w"]) > 1e-3 * results["a_w"].mean()  # the length really matters
 
 
@@ -266,8 +265,8 @@ def test_a_measured_road_is_a_design_condition(tmp_path):
             r = simulate(m, t, u)
             static = m.static_equilibrium().tire_forces
             loads = np.stack([static[i] + r[f"F_t{i + 1}"] for i in range(3)], axis=1) / static
-            assert seat_peak == pytest.approx(np.max(np.abs(r["a_z_s"])), rel=1e-8)
-            assert min_load == pytest.approx(loads.min(), rel=1e-8)
+            assert seat_peak == pytest.approx(np.max(np.abs(r["a_z_s"])), rel=1e-11)  # measured 3e-13
+            assert min_load == pytest.approx(loads.min(), rel=1e-11)
     assert np.ptp(table["profile_seat_peak"]) > 0.01 * table["profile_seat_peak"].mean()  # k_Ls matters
     again = Study.from_dict(study.check().to_dict()).check()
     assert np.array_equal(again.road.x, road.x) and np.array_equal(again.road.z, road.z)
