@@ -139,7 +139,7 @@ def main() -> int:
                 code, output = _pytest(copy, m.tests, mutant_env, first_failure=True)
             finally:
                 target.write_text(original, encoding="utf-8")
-            failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", output, flags=re.MULTILINE)
+            failed = re.findall(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", output, flags=re.MULTILINE)
             verdict = f"caught by {failed[0]}" if code != 0 and failed else ("SURVIVED" if code == 0 else f"pytest exit {code}")
             if code == 0:
                 survivors.append(m)

@@ -137,13 +137,13 @@ def _bump_energy_residual(m, dt, duration=4.0):
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-@pytest.mark.parametrize("damping", ["none", "truck", "truck and tires"])
+@pytest.mark.parametrize("damping", ["none", "truck", "truck+tires"])
 def test_bump_energy_change_equals_tire_work(variant, damping):
     """Over a bump: Δ(½q̇ᵀMq̇ + ½qᵀK_sq) = ∫Σ F_t·ż_w dt − ∫q̇ᵀC_sq̇ dt, with K_s, C_s the truck without its
     tires and F_t = k_t(u − z_w) + c_t(u̇ − ż_w) written by hand (so a wrong K_u or C_u breaks it)."""
-    changes = {"none": NO_DAMPING, "truck": {"c_t1": 0.0, "c_t2": 0.0, "c_t3": 0.0}, "truck and tires": TIRE_DAMPING}
+    changes = {"none": NO_DAMPING, "truck": {"c_t1": 0.0, "c_t2": 0.0, "c_t3": 0.0}, "truck+tires": TIRE_DAMPING}
     p = params_for(variant, **changes[damping])
-    assert (p.c_t1 > 0) == (damping == "truck and tires")
+    assert (p.c_t1 > 0) == (damping == "truck+tires")
     m = build_model(p, variant)
     dt = 2.5e-4
     t, res1, E, E_all = _bump_energy_residual(m, dt)
