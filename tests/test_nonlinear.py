@@ -685,7 +685,7 @@ def test_a_brutal_bump_launches_the_truck_and_it_lands(variant, dt):
     qd = np.stack([r[f"v_{d}"] for d in m.dofs], axis=1)
     momentum = qd @ m.matrices.gravity_force / -9.81  # Σ m·J·q̇ of the translational masses (f_g = −Σ m·g·J), up
     loss = momentum[first] - momentum[last]
-    # measured: ≤ 4e-7 at 1 ms, ≤ 6e-4 at 10 ms (contact changes inside the first and last steps)
+    # measured: ≤ 4e-7 at 1 ms, ≤ 6e-4 at 10 ms (almost all of it in the steps next to take-off and landing)
     assert loss == pytest.approx(m.matrices.total_weight * (t[last] - t[first]), rel=1e-6 if dt < 2e-3 else 1.5e-3)
 
 

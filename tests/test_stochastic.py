@@ -214,13 +214,13 @@ def test_stationary_vdv_is_the_fourth_moment_of_a_gaussian(models):
     Gauss-Hermite quadrature of the normal density (exact for a quartic), not by the factor 3."""
     x, weight = np.polynomial.hermite_e.hermegauss(8)  # ∫ f(x) exp(-x²/2) dx
     fourth_moment = np.sum(weight * x**4) / math.sqrt(2 * math.pi)  # E[X⁴], X ~ N(0, 1)
+    second_moment = np.sum(weight * x**2) / math.sqrt(2 * math.pi)
     fd = random_road_response(models["8dof"], "C", 15.0)
     for T in (60.0, 3600.0, 8 * 3600.0):
         expected = (T * fourth_moment * fd.a_w**4) ** 0.25
         assert fd.vdv(T) == pytest.approx(expected, rel=1e-12)
         assert stationary_vdv(fd.a_w, T) == pytest.approx(expected, rel=1e-12)
         # MSDV = (∫a_wf² dt)^½ = a_wf √T: the second moment, by the same quadrature
-        second_moment = np.sum(weight * x**2) / math.sqrt(2 * math.pi)
         assert fd.msdv(T) == pytest.approx(math.sqrt(T * second_moment * fd.a_wf**2), rel=1e-12)
 
 
