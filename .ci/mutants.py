@@ -40,7 +40,7 @@ class Mutant:
 MUTANTS = (
     Mutant("tire-rate-sign", "model/assembly.py",
            "C_u[..., element.road] += np.asarray(c)[..., None] * J", "C_u[..., element.road] -= np.asarray(c)[..., None] * J",
-           ("tests/test_model_response.py", "tests/test_quarter_car.py"), "the tire damper's road input with its sign flipped"),
+           ("tests/test_model_response.py", "tests/test_model_matrices.py"), "the tire damper's road input with its sign flipped"),
     Mutant("tire-stiffness", "model/assembly.py",
            "k, c = _value(values, element.k), _value(values, element.c)", "k, c = 1.01 * _value(values, element.k), _value(values, element.c)",
            ("tests/test_model_matrices.py",), "the tire stiffness x 1.01"),

@@ -17,7 +17,7 @@ import scipy.linalg
 from model import TruckParameters, build_model
 from model.assembly import assemble
 from model.elements import Dof, Ground, Mass, SpringDamper, Tire
-from model.system import eigen_decomposition
+from model.system import eigen_decomposition, state_space
 from model.modal import modes as modal_modes
 
 VARIANTS = ("8dof", "9dof-paper", "9dof", "10dof")
@@ -220,16 +220,15 @@ def test_state_matrices_from_second_order_form():
 # ---------------------------------------------------------------------------
 # statics
 # ---------------------------------------------------------------------------
-def _quarter_car_elements():
-    """A 2-DOF quarter car: sprung mass on k_s/c_s, wheel on a tire to road 0 (roads 1, 2 unused)."""
+def _quarter_car_elements(road: int = 0):
+    """A 2-DOF quarter car: sprung mass on k_s/c_s, wheel on a tire to ``road`` (the other two unused)."""
+    # the assembler wants a tire per road input: the others touch nothing
+    tires = tuple(Tire("k_t", "c_t", Dof("z_w") if i == road else Ground(), i) for i in range(3))
     return (
         Mass("m_s", Dof("z_s")),
         Mass("m_w", Dof("z_w")),
         SpringDamper("k_s", "c_s", Dof("z_s"), Dof("z_w"), "suspension"),
-        Tire("k_t", "c_t", Dof("z_w"), 0),
-        Tire("k_t", "c_t", Ground(), 1),  # the assembler wants a tire per road input: these touch nothing
-        Tire("k_t", "c_t", Ground(), 2),
-    )
+    ) + tires
 
 
 QC = dict(m_s=4000.0, m_w=450.0, k_s=2.1e5, c_s=9e3, k_t=1.2e6, c_t=800.0)
@@ -414,6 +413,33 @@ def test_quarter_car_natural_frequencies_closed_form():
     lam = lam[np.argsort(np.abs(lam))]
     np.testing.assert_allclose(md.frequency_hz, np.abs(lam) / (2 * np.pi), rtol=1e-9)
     np.testing.assert_allclose(md.damping_ratio, -lam.real / np.abs(lam), rtol=1e-8)
+
+
+def test_quarter_car_transmissibility_equals_its_closed_form():
+    """z_s/u = S·T/D and z_w/u = T(S − ω²m_s)/D, D = m_s m_w ω⁴ − ω²(m_s(S + T) + m_w S) + S·T, with S = k_s + jωc_s
+    and T = k_t + jωc_t (the road-rate term c_t·u̇ included): from the assembled matrices (receptance) and from
+    the state-space form x = [q, q̇ − M⁻¹C_u u] (C(sI − A)⁻¹B), with the tire on each road input in turn."""
+    ms, mw, ks, cs, kt, ct = (QC[k] for k in ("m_s", "m_w", "k_s", "c_s", "k_t", "c_t"))
+    f = np.r_[np.geomspace(0.05, 60.0, 80), 1.2, 9.5]  # through body bounce and wheel hop
+    for road in range(3):
+        mats = assemble(_quarter_car_elements(road), ("z_s", "z_w"), QC)
+        A, B, _ = state_space(mats)
+        for fk in f:
+            w = 2 * np.pi * fk
+            S, T = ks + 1j * w * cs, kt + 1j * w * ct
+            D = ms * mw * w**4 - w**2 * (ms * (S + T) + mw * S) + S * T
+            expected = np.zeros((2, 3), complex)
+            expected[:, road] = S * T / D, T * (S - w**2 * ms) / D  # this road only
+            receptance = np.linalg.solve(mats.K - w * w * mats.M + 1j * w * mats.C, mats.K_u + 1j * w * mats.C_u)
+            state = np.linalg.solve(1j * w * np.eye(4) - A, B)[:2]
+            for H in (receptance, state):
+                np.testing.assert_allclose(H, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    # the road-rate term matters: without c_t·u̇ (C_u = 0) the wheel's transmissibility is visibly different
+    w = 2 * np.pi * 9.5
+    S, T = ks + 1j * w * cs, kt + 1j * w * ct
+    z_w = T * (S - w**2 * ms) / (ms * mw * w**4 - w**2 * (ms * (S + T) + mw * S) + S * T)
+    no_rate = np.linalg.solve(mats.K - w * w * mats.M + 1j * w * mats.C, mats.K_u)[1, road]
+    assert abs(no_rate - z_w) > 0.01 * abs(z_w)
 
 
 def test_8dof_wheel_hop_with_pinned_chassis():
